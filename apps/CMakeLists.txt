@@ -1,0 +1,1 @@
+# apps: see its issue

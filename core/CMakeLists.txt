@@ -1,0 +1,3 @@
+gcm_add_module(core
+  SOURCES src/material.cpp src/packing.cpp src/contact_set.cpp src/options.cpp
+  PUBLIC_DEPS Eigen3::Eigen)

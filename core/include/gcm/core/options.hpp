@@ -1,0 +1,75 @@
+#pragma once
+// Options of the numerical solvers. They live in core because both the solver
+// (which consumes them) and io (which reads them from a config and writes the
+// resolved config) need them, and io may not depend on the solver. The in-class
+// defaults are the documented defaults of gcm-simulate.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gcm {
+
+/// The nonlocal fixed point gNL = A P(g + gNL) at given positions (PHYSICS.md section 3).
+struct NonlocalOptions {
+  /// Converged when max |gNL_new - gNL| <= tolerance x max(g + gNL) over active contacts. (0, 1e-3]
+  double tolerance = 1e-12;
+  /// Fixed-point iterations before giving up. >= 1
+  int max_iterations = 500;
+  /// Anderson acceleration depth (previous iterates kept); 0 = plain relaxed iteration. [0, 20]
+  int anderson_depth = 6;
+  /// Relaxation of the plain iteration, gNL <- (1-w) gNL + w T(gNL). (0, 1]
+  double relaxation = 1.0;
+  /// Near-neighbour gap h / R: pairs with a gap below h R are candidates, since gNL may
+  /// close the gap (PHYSICS.md section 3, "which pairs"). [0, 1]
+  double near_gap = 0.2;
+  /// Smallest sin(theta/2) used in the compliance; smaller values are clamped and
+  /// counted (theta -> 0 needs interpenetration far beyond the paper's range). (0, 0.5]
+  double min_half_angle_sine = 0.05;
+  /// gNL beyond this many radii means the iteration diverged: "no nonlocal equilibrium". > 0
+  double divergence_radii = 1.0;
+
+  std::string validate() const;
+};
+
+/// Static equilibrium by trust-region Newton on the sparse stiffness.
+struct EquilibriumOptions {
+  /// Converged when every particle's net force <= force_tolerance x mean contact force. (0, 1e-2]
+  double force_tolerance = 1e-9;
+  /// ... or <= absolute_force_floor x E R^2 (mean E and R), for unloaded packings. [0, 1e-6]
+  double absolute_force_floor = 1e-12;
+  /// Newton iterations before giving up. >= 1
+  int max_iterations = 200;
+  /// Largest relative residual of the inner linear solve (inexact Newton forcing term);
+  /// it is tightened as the residual falls. (0, 1)
+  double linear_tolerance = 1e-2;
+  /// Conjugate-gradient iterations per Newton step. >= 1
+  int max_linear_iterations = 5000;
+  /// Initial and largest trust radius, in mean radii. (0, 1]
+  double trust_radius = 0.05;
+  /// Extra distance, in radii, beyond the contact cut-off for the neighbour list; the list
+  /// is rebuilt when a particle moved more than half of it. (0, 2]
+  double neighbour_skin = 0.3;
+  /// Worker threads; 0 means all cores. [0, 1024]
+  int threads = 0;
+
+  std::string validate() const;
+};
+
+/// How the punch separation is scheduled between load steps.
+enum class Schedule { displacement, density, list };
+std::string to_string(Schedule schedule);
+/// Throws InputError naming the allowed values on an unknown string.
+Schedule schedule_from_string(const std::string& name);
+
+/// The compaction protocol: the upper punch moves down in `steps` load steps.
+struct CompactionOptions {
+  int steps = 125;                       ///< load steps, >= 1
+  double final_relative_density = 1.0;   ///< (initial density, 2]
+  Schedule schedule = Schedule::displacement;  ///< uniform in punch displacement by default
+  std::vector<double> densities;         ///< the schedule when schedule == list, increasing
+  int max_bisections = 6;                ///< a failed step is retried with 2, 4, ... sub-steps. [0, 20]
+
+  std::string validate() const;
+};
+
+}  // namespace gcm

@@ -1,0 +1,101 @@
+#include "gcm/core/options.hpp"
+
+#include <cmath>
+
+#include "gcm/core/config.hpp"
+#include "gcm/core/error.hpp"
+
+namespace gcm {
+namespace {
+
+bool in_open_closed(double value, double low, double high) {
+  return std::isfinite(value) && value > low && value <= high;
+}
+
+}  // namespace
+
+std::string NonlocalOptions::validate() const {
+  if (!in_open_closed(tolerance, 0.0, 1e-3)) return "tolerance must be in (0, 1e-3]";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (anderson_depth < 0 || anderson_depth > 20) return "anderson_depth must be in [0, 20]";
+  if (!in_open_closed(relaxation, 0.0, 1.0)) return "relaxation must be in (0, 1]";
+  if (!std::isfinite(near_gap) || near_gap < 0.0 || near_gap > 1.0) {
+    return "near_gap must be in [0, 1]";
+  }
+  if (!in_open_closed(min_half_angle_sine, 0.0, 0.5)) {
+    return "min_half_angle_sine must be in (0, 0.5]";
+  }
+  if (!std::isfinite(divergence_radii) || divergence_radii <= 0.0) {
+    return "divergence_radii must be > 0";
+  }
+  return {};
+}
+
+std::string EquilibriumOptions::validate() const {
+  if (!in_open_closed(force_tolerance, 0.0, 1e-2)) return "force_tolerance must be in (0, 1e-2]";
+  if (!std::isfinite(absolute_force_floor) || absolute_force_floor < 0.0 ||
+      absolute_force_floor > 1e-6) {
+    return "absolute_force_floor must be in [0, 1e-6]";
+  }
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!std::isfinite(linear_tolerance) || linear_tolerance <= 0.0 || linear_tolerance >= 1.0) {
+    return "linear_tolerance must be in (0, 1)";
+  }
+  if (max_linear_iterations < 1) return "max_linear_iterations must be >= 1";
+  if (!in_open_closed(trust_radius, 0.0, 1.0)) return "trust_radius must be in (0, 1]";
+  if (!in_open_closed(neighbour_skin, 0.0, 2.0)) return "neighbour_skin must be in (0, 2]";
+  if (threads < 0 || threads > 1024) return "threads must be in [0, 1024]";
+  return {};
+}
+
+std::string CompactionOptions::validate() const {
+  if (steps < 1) return "steps must be >= 1";
+  if (!in_open_closed(final_relative_density, 0.0, 2.0)) {
+    return "final_relative_density must be in (0, 2]";
+  }
+  if (schedule == Schedule::list) {
+    if (densities.empty()) return "densities must list at least one density for schedule 'list'";
+    for (std::size_t k = 0; k < densities.size(); ++k) {
+      if (!in_open_closed(densities[k], 0.0, 2.0)) return "densities must be in (0, 2]";
+      if (k > 0 && densities[k] <= densities[k - 1]) return "densities must increase";
+    }
+  }
+  if (max_bisections < 0 || max_bisections > 20) return "max_bisections must be in [0, 20]";
+  return {};
+}
+
+std::string to_string(Schedule schedule) {
+  switch (schedule) {
+    case Schedule::displacement: return "displacement";
+    case Schedule::density: return "density";
+    case Schedule::list: return "list";
+  }
+  return "?";
+}
+
+Schedule schedule_from_string(const std::string& name) {
+  if (name == "displacement") return Schedule::displacement;
+  if (name == "density") return Schedule::density;
+  if (name == "list") return Schedule::list;
+  throw InputError("unknown schedule '" + name + "' (allowed: displacement, density, list)");
+}
+
+std::string to_string(BedMethod method) {
+  return method == BedMethod::ballistic ? "ballistic" : "file";
+}
+
+BedMethod bed_method_from_string(const std::string& name) {
+  if (name == "ballistic") return BedMethod::ballistic;
+  if (name == "file") return BedMethod::file;
+  throw InputError("unknown bed method '" + name + "' (allowed: ballistic, file)");
+}
+
+std::string to_string(LawType law) { return law == LawType::hertz ? "hertz" : "nonlocal"; }
+
+LawType law_from_string(const std::string& name) {
+  if (name == "hertz") return LawType::hertz;
+  if (name == "nonlocal") return LawType::nonlocal;
+  throw InputError("unknown law '" + name + "' (allowed: hertz, nonlocal)");
+}
+
+}  // namespace gcm

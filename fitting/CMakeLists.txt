@@ -1,0 +1,1 @@
+# fitting: see its issue

@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# gcm_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, its tests
+# registered with ctest one by one. Tests find shared data through GCM_SOURCE_DIR.
+function(gcm_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE GCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             GCM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gcm_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(fitting)
+add_subdirectory(solver)
+add_subdirectory(io)
+add_subdirectory(apps)

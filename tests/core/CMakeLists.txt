@@ -1,0 +1,1 @@
+gcm_add_test(gcm_core_tests SOURCES packing_test.cpp options_test.cpp LIBS gcm::core)
