@@ -32,6 +32,14 @@ add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(solver)
 add_subdirectory(io)
+# Provenance recorded in every run.json.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE GCM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GCM_GIT_COMMIT)
+  set(GCM_GIT_COMMIT unknown)
+endif()
+target_compile_definitions(gcm_io PRIVATE GCM_VERSION="${PROJECT_VERSION}"
+                                          GCM_GIT_COMMIT="${GCM_GIT_COMMIT}")
 add_subdirectory(analysis)
 add_subdirectory(apps)
 

@@ -1,1 +1,9 @@
-# apps: see its issue
+# The command-line programs: thin, they parse arguments, call the libraries, print.
+add_executable(gcm-simulate
+  gcm_simulate/main.cpp
+  gcm_simulate/bed.cpp
+  gcm_simulate/progress.cpp
+  gcm_simulate/simulation.cpp)
+target_link_libraries(gcm-simulate PRIVATE gcm::solver gcm::io fmt::fmt OpenMP::OpenMP_CXX)
+gcm_set_warnings(gcm-simulate)
+install(TARGETS gcm-simulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libgsl-dev libnlopt-cxx-dev libfmt-dev nlohmann-json3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
+  libssl-dev
   gnuplot-nox
 )
 missing=()

@@ -1,1 +1,15 @@
-
+gcm_add_module(solver
+  SOURCES
+    src/compaction.cpp
+    src/contact_law.cpp
+    src/contact_network.cpp
+    src/deposition.cpp
+    src/equilibrium.cpp
+    src/hertz_law.cpp
+    src/mechanics.cpp
+    src/neighbour_search.cpp
+    src/nonlocal_law.cpp
+  PUBLIC_DEPS gcm::core
+  PRIVATE_DEPS fmt::fmt OpenMP::OpenMP_CXX)
+# Eigen's own OpenMP would make reductions depend on the thread count.
+target_compile_definitions(gcm_solver PRIVATE EIGEN_DONT_PARALLELIZE)

@@ -10,7 +10,7 @@ function(gcm_add_test name)
   target_compile_definitions(${name} PRIVATE GCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              GCM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gcm_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 add_subdirectory(core)

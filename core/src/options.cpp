@@ -44,6 +44,12 @@ std::string EquilibriumOptions::validate() const {
   if (max_linear_iterations < 1) return "max_linear_iterations must be >= 1";
   if (!in_open_closed(trust_radius, 0.0, 1.0)) return "trust_radius must be in (0, 1]";
   if (!in_open_closed(neighbour_skin, 0.0, 2.0)) return "neighbour_skin must be in (0, 2]";
+  if (relaxation_iterations < 0 || relaxation_iterations > 10000000) {
+    return "relaxation_iterations must be in [0, 1e7]";
+  }
+  if (!std::isfinite(relaxation_target) || relaxation_target <= 0.0 || relaxation_target >= 1.0) {
+    return "relaxation_target must be in (0, 1)";
+  }
   if (threads < 0 || threads > 1024) return "threads must be in [0, 1024]";
   return {};
 }
@@ -66,9 +72,12 @@ std::string CompactionOptions::validate() const {
 
 std::string to_string(Schedule schedule) {
   switch (schedule) {
-    case Schedule::displacement: return "displacement";
-    case Schedule::density: return "density";
-    case Schedule::list: return "list";
+    case Schedule::displacement:
+      return "displacement";
+    case Schedule::density:
+      return "density";
+    case Schedule::list:
+      return "list";
   }
   return "?";
 }
@@ -90,7 +99,9 @@ BedMethod bed_method_from_string(const std::string& name) {
   throw InputError("unknown bed method '" + name + "' (allowed: ballistic, file)");
 }
 
-std::string to_string(LawType law) { return law == LawType::hertz ? "hertz" : "nonlocal"; }
+std::string to_string(LawType law) {
+  return law == LawType::hertz ? "hertz" : "nonlocal";
+}
 
 LawType law_from_string(const std::string& name) {
   if (name == "hertz") return LawType::hertz;

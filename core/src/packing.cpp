@@ -17,7 +17,8 @@ std::string Packing::validate() const {
   }
   if (materials.empty()) return "at least one material is needed";
   for (Eigen::Index p = 0; p < count; ++p) {
-    if (!positions.col(p).allFinite()) return "particle " + std::to_string(p) + ": non-finite position";
+    if (!positions.col(p).allFinite())
+      return "particle " + std::to_string(p) + ": non-finite position";
     if (!std::isfinite(radii[p]) || radii[p] <= 0.0) {
       return "particle " + std::to_string(p) + ": radius must be finite and > 0";
     }

@@ -1,8 +1,9 @@
+#include "gcm/core/options.hpp"
+
 #include <gtest/gtest.h>
 
 #include "gcm/core/config.hpp"
 #include "gcm/core/error.hpp"
-#include "gcm/core/options.hpp"
 
 namespace gcm {
 namespace {

@@ -1,8 +1,8 @@
+#include "gcm/core/packing.hpp"
+
 #include <gtest/gtest.h>
 
 #include <numbers>
-
-#include "gcm/core/packing.hpp"
 
 namespace gcm {
 namespace {

@@ -1,1 +1,8 @@
-
+# hdf5::hdf5 is linked only so that frame tests can inspect and tamper with files.
+gcm_add_test(gcm_io_tests
+  SOURCES
+    config_io_test.cpp
+    frame_io_test.cpp
+    packing_io_test.cpp
+    run_directory_test.cpp
+  LIBS gcm::io hdf5::hdf5)

@@ -1,1 +1,7 @@
-
+gcm_add_test(gcm_solver_tests
+  SOURCES
+    contact_law_test.cpp
+    deposition_test.cpp
+    equilibrium_test.cpp
+    kernels_test.cpp
+  LIBS gcm::solver OpenMP::OpenMP_CXX)

@@ -34,10 +34,10 @@ BedMethod bed_method_from_string(const std::string& name);
 
 struct BedConfig {
   BedMethod method = BedMethod::ballistic;
-  std::uint64_t seed = 1;              ///< ballistic deposition
-  std::filesystem::path path;          ///< file: CSV or LAMMPS dump; relative to the config
-  std::optional<double> z_lower;       ///< file: lower punch, m; default lowest sphere surface
-  std::optional<double> z_upper;       ///< file: upper punch, m; default highest sphere surface
+  std::uint64_t seed = 1;         ///< ballistic deposition
+  std::filesystem::path path;     ///< file: CSV or LAMMPS dump; relative to the config
+  std::optional<double> z_lower;  ///< file: lower punch, m; default lowest sphere surface
+  std::optional<double> z_upper;  ///< file: upper punch, m; default highest sphere surface
 };
 
 enum class LawType { hertz, nonlocal };

@@ -9,7 +9,9 @@ inline constexpr int kUpperPunch = -2;  ///< plane z = z_upper, outward normal +
 inline constexpr int kDieWall = -3;     ///< cylinder r = radius around the z axis
 
 /// True for the wall ids above.
-constexpr bool is_wall(int id) { return id < 0; }
+constexpr bool is_wall(int id) {
+  return id < 0;
+}
 
 /// The rigid cylindrical die (axis z, centred on x = y = 0) and the two flat
 /// punches, all in metres.

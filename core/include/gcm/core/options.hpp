@@ -25,8 +25,9 @@ struct NonlocalOptions {
   /// Smallest sin(theta/2) used in the compliance; smaller values are clamped and
   /// counted (theta -> 0 needs interpenetration far beyond the paper's range). (0, 0.5]
   double min_half_angle_sine = 0.05;
-  /// gNL beyond this many radii means the iteration diverged: "no nonlocal equilibrium". > 0
-  double divergence_radii = 1.0;
+  /// gNL beyond this many radii means the iteration diverged: "no nonlocal equilibrium"
+  /// (near the existence limit of V4, gNL reaches about 2 R). > 0
+  double divergence_radii = 10.0;
 
   std::string validate() const;
 };
@@ -49,6 +50,12 @@ struct EquilibriumOptions {
   /// Extra distance, in radii, beyond the contact cut-off for the neighbour list; the list
   /// is rebuilt when a particle moved more than half of it. (0, 2]
   double neighbour_skin = 0.3;
+  /// When Newton stalls (contacts opening and closing within a step, as in the
+  /// rearrangements near jamming), up to this many FIRE relaxation iterations (damped
+  /// dynamics, Bitzek et al. 2006) are run before Newton resumes. [0, 1e7]
+  int relaxation_iterations = 50000;
+  /// FIRE hands back to Newton when max |net force| <= this x mean contact force. (0, 1)
+  double relaxation_target = 1e-4;
   /// Worker threads; 0 means all cores. [0, 1024]
   int threads = 0;
 
@@ -63,11 +70,11 @@ Schedule schedule_from_string(const std::string& name);
 
 /// The compaction protocol: the upper punch moves down in `steps` load steps.
 struct CompactionOptions {
-  int steps = 125;                       ///< load steps, >= 1
-  double final_relative_density = 1.0;   ///< (initial density, 2]
+  int steps = 125;                             ///< load steps, >= 1
+  double final_relative_density = 1.0;         ///< (initial density, 2]
   Schedule schedule = Schedule::displacement;  ///< uniform in punch displacement by default
-  std::vector<double> densities;         ///< the schedule when schedule == list, increasing
-  int max_bisections = 6;                ///< a failed step is retried with 2, 4, ... sub-steps. [0, 20]
+  std::vector<double> densities;               ///< the schedule when schedule == list, increasing
+  int max_bisections = 6;  ///< a failed step is retried with 2, 4, ... sub-steps. [0, 20]
 
   std::string validate() const;
 };

@@ -11,10 +11,10 @@ namespace gcm {
 /// Spheres: centres, radii and a material index each. Sizes agree: positions is
 /// 3 x N, radii and material have N entries, material[i] < materials.size().
 struct Packing {
-  Eigen::Matrix3Xd positions;      ///< centres, m
-  Eigen::VectorXd radii;           ///< radii, m, > 0
-  std::vector<int> material;       ///< index into materials, per particle
-  std::vector<Material> materials; ///< at least one
+  Eigen::Matrix3Xd positions;       ///< centres, m
+  Eigen::VectorXd radii;            ///< radii, m, > 0
+  std::vector<int> material;        ///< index into materials, per particle
+  std::vector<Material> materials;  ///< at least one
 
   int size() const { return static_cast<int>(radii.size()); }
   /// Sum of undeformed sphere volumes (4/3) pi R^3, m^3. O(N).

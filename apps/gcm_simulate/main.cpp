@@ -1,0 +1,103 @@
+// gcm-simulate --config FILE --out DIR [--resume] [--threads N] [--quiet]
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <string_view>
+
+#include "gcm/core/error.hpp"
+#include "gcm/io/config_io.hpp"
+#include "gcm/io/provenance.hpp"
+#include "progress.hpp"
+#include "simulation.hpp"
+
+namespace {
+
+constexpr std::string_view kUsage =
+    R"(usage: gcm-simulate --config FILE --out DIR [--resume] [--threads N] [--quiet]
+
+Compacts a bed of elastic spheres in a rigid die through a series of static
+equilibria and writes one frame per load step to DIR (run.json, frames/*.h5).
+
+  --config FILE  simulation config (JSON, SI units; see README "Config reference")
+  --out DIR      run directory, created; refused if it already holds a run
+  --resume       continue the run in DIR from its last complete frame
+  --threads N    worker threads (default: the config's solver.threads, 0 = all cores)
+  --quiet        no progress output
+  --help         this text
+  --version      version and build
+
+Exit status: 0 complete, 1 a step failed (run.json says why) or an I/O error,
+2 bad input (config, packing file, command line).
+)";
+
+struct UsageError : gcm::InputError {
+  using gcm::InputError::InputError;
+};
+
+int parse_threads(std::string_view text) {
+  std::size_t used = 0;
+  int value = -1;
+  try {
+    value = std::stoi(std::string(text), &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || value < 1 || value > 1024) {
+    throw UsageError(
+        fmt::format("--threads: expected a whole number from 1 to 1024, got '{}'", text));
+  }
+  return value;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gcm::apps::SimulationRequest request;
+  std::string config_file;
+  bool quiet = false;
+  try {
+    for (int k = 1; k < argc; ++k) {
+      const std::string_view arg = argv[k];
+      auto value = [&]() -> std::string_view {
+        if (k + 1 >= argc) throw UsageError(fmt::format("{} needs a value", arg));
+        return argv[++k];
+      };
+      if (arg == "--help" || arg == "-h") {
+        fmt::print("{}", kUsage);
+        return 0;
+      } else if (arg == "--version") {
+        fmt::print("gcm-simulate {} (commit {}, {})\n", gcm::io::gcm_version(),
+                   gcm::io::gcm_git_commit(), gcm::io::compiler_description());
+        return 0;
+      } else if (arg == "--config") {
+        config_file = value();
+      } else if (arg == "--out") {
+        request.out = value();
+      } else if (arg == "--threads") {
+        request.threads = parse_threads(value());
+      } else if (arg == "--resume") {
+        request.resume = true;
+      } else if (arg == "--quiet") {
+        quiet = true;
+      } else {
+        throw UsageError(fmt::format("unknown argument '{}'", arg));
+      }
+    }
+    if (config_file.empty()) throw UsageError("--config FILE is required");
+    if (request.out.empty()) throw UsageError("--out DIR is required");
+    request.config = gcm::io::read_config(config_file);
+    gcm::apps::Progress progress(quiet);
+    return gcm::apps::run_simulation(request, progress);
+  } catch (const UsageError& error) {
+    fmt::print(stderr, "gcm-simulate: {}\n(see gcm-simulate --help)\n", error.what());
+    return 2;
+  } catch (const gcm::InputError& error) {
+    fmt::print(stderr, "gcm-simulate: {}\n", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    fmt::print(stderr, "gcm-simulate: error: {}\n", error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,80 @@
+#pragma once
+// run.json, the manifest of a run directory (DESIGN.md section 3):
+//
+//   { "format": "gcm-run", "format_version": 1,
+//     "status": "running" | "complete" | "failed", "message": "...",
+//     "provenance": {gcm_version, git_commit, compiler, threads, start_time, seed},
+//     "units": {"length": "m", "force": "N", "pressure": "Pa", "time": "s"},
+//     "materials": [{"index": 0, "young_modulus": 7e9, "poisson_ratio": 0.35}, ...],
+//     "config": { the resolved config, as written by config_to_json },
+//     "frames": [ FrameRecord as JSON, one per finished frame, by increasing step ] }
+//
+// "materials" repeats config.particles.materials for scripts: frame files store
+// material indices into it.
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gcm/core/config.hpp"
+#include "gcm/io/provenance.hpp"
+
+namespace gcm::io {
+
+inline constexpr int kRunFormatVersion = 1;
+
+enum class RunStatus { running, complete, failed };
+std::string to_string(RunStatus status);
+/// Throws InputError naming the allowed values.
+RunStatus run_status_from_string(const std::string& name);
+
+/// One finished frame, as listed in run.json (every field is written and required).
+struct FrameRecord {
+  int step = 0;                    ///< load step, >= 0; 0 is the initial bed
+  std::string file{};              ///< relative to the run directory: frame_file_name(step)
+  std::string checksum{};          ///< SHA-256 of the frame file, 64 lowercase hex digits
+  double relative_density = 0.0;   ///< of the frame
+  double z_lower = 0.0;            ///< lower punch, m
+  double z_upper = 0.0;            ///< upper punch, m
+  double upper_punch_force = 0.0;  ///< sum of contact forces on the upper punch, N
+  double lower_punch_force = 0.0;  ///< sum of contact forces on the lower punch, N
+  double wall_force = 0.0;         ///< sum of contact forces on the die wall, N
+  int iterations = 0;              ///< equilibrium (Newton) iterations of the step, >= 0
+  int nonlocal_iterations = 0;     ///< nonlocal fixed-point iterations of the step, >= 0
+  double residual = 0.0;           ///< as in the frame; null in JSON when not finite (read as +inf)
+  bool converged = false;          ///< the equilibrium criterion was met
+  double seconds = 0.0;            ///< wall-clock time of the step, s, >= 0
+};
+
+struct RunManifest {
+  SimulationConfig config{};  ///< resolved
+  Provenance provenance{};
+  std::vector<FrameRecord> frames{};  ///< by strictly increasing step
+  RunStatus status = RunStatus::running;
+  std::string message{};  ///< why the run failed; empty otherwise
+};
+
+/// "frames/frame-000012.h5": 6 digits (more for steps beyond 999999). step >= 0.
+std::string frame_file_name(int step);
+/// dir / frame_file_name(step).
+std::filesystem::path frame_path(const std::filesystem::path& dir, int step);
+/// True for a well-formed file_checksum result (64 lowercase hex digits).
+bool is_checksum(std::string_view text);
+
+/// dir / "run.json".
+std::filesystem::path run_file(const std::filesystem::path& dir);
+
+/// run.json text for `manifest` (pretty-printed).
+std::string run_to_json(const RunManifest& manifest);
+
+/// Parses run.json text; `source` names it in messages. Throws InputError for malformed
+/// JSON, a wrong format or version, missing or mistyped keys (unknown keys outside
+/// "config" are ignored: later versions may add some), an invalid config, materials or
+/// units that disagree with the config and the fixed units, records out of step order
+/// or whose file is not frame_file_name(step), a malformed checksum.
+RunManifest parse_run(std::string_view json_text, const std::string& source);
+
+/// parse_run of dir/run.json. Throws InputError (also when it is missing).
+RunManifest read_run(const std::filesystem::path& dir);
+
+}  // namespace gcm::io

@@ -1,0 +1,324 @@
+#include "gcm/io/config_io.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "atomic_file.hpp"
+#include "config_json.hpp"
+#include "gcm/core/error.hpp"
+
+namespace gcm::io {
+namespace detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Material number fractions must sum to 1 within this (they are typed by hand).
+constexpr double kFractionSumTolerance = 1e-9;
+/// Upper bound on a generated bed: random close packing ...
+constexpr double kMaxPackingFraction = 0.64;
+/// ... in a column this many particle diameters high (see config_io.hpp).
+constexpr double kMaxColumnDiameters = 1000.0;
+
+// Core from_string functions throw InputError naming the allowed values; the path is
+// added here.
+template <class Parse>
+auto parse_enum(const ObjectReader& reader, std::string_view key, const std::string& name,
+                Parse parse) {
+  try {
+    return parse(name);
+  } catch (const InputError& error) {
+    reader.path_of(key).fail(error.what());
+  }
+}
+
+void read_material(const Json& value, const JsonPath& where, MaterialEntry& entry) {
+  const ObjectReader reader(value, where, {"young_modulus", "poisson_ratio", "fraction"});
+  reader.read_required("young_modulus", entry.material.young_modulus);
+  reader.read_required("poisson_ratio", entry.material.poisson_ratio);
+  reader.read("fraction", entry.fraction);
+  reader.check(entry.material.validate());
+  if (!(entry.fraction > 0.0 && entry.fraction <= 1.0)) reader.check("fraction must be in (0, 1]");
+}
+
+void read_bed(const ObjectReader& top, const fs::path& base_dir, BedConfig& bed) {
+  const Json* value = top.find("bed");
+  if (value == nullptr) return;
+  const ObjectReader reader(*value, top.path_of("bed"),
+                            {"method", "seed", "path", "z_lower", "z_upper"});
+  std::string method = to_string(bed.method);
+  reader.read("method", method);
+  bed.method = parse_enum(reader, "method", method, bed_method_from_string);
+  if (bed.method == BedMethod::ballistic) {
+    for (const char* key : {"path", "z_lower", "z_upper"}) {
+      if (reader.find(key) != nullptr) reader.path_of(key).fail("only with bed.method 'file'");
+    }
+    reader.read("seed", bed.seed);
+    return;
+  }
+  if (reader.find("seed") != nullptr)
+    reader.path_of("seed").fail("only with bed.method 'ballistic'");
+  std::string path;
+  reader.read_required("path", path, "required with bed.method 'file'");
+  if (path.empty()) reader.path_of("path").fail("must name a CSV or LAMMPS dump file");
+  std::error_code error;
+  const fs::path base = fs::absolute(base_dir, error);
+  if (error)
+    reader.path_of("path").fail("cannot resolve against " + base_dir.string() + ": " +
+                                error.message());
+  bed.path = (base / path).lexically_normal();
+  double z = 0.0;
+  if (reader.read("z_lower", z)) bed.z_lower = z;
+  if (reader.read("z_upper", z)) bed.z_upper = z;
+  if (bed.z_lower && bed.z_upper && !(*bed.z_lower < *bed.z_upper)) {
+    reader.path_of("z_upper").fail(
+        fmt::format("must be > bed.z_lower = {} m, got {}", *bed.z_lower, *bed.z_upper));
+  }
+}
+
+void read_particles(const ObjectReader& top, BedMethod method, ParticlesConfig& particles) {
+  const ObjectReader reader(top.require("particles"), top.path_of("particles"),
+                            {"count", "radius", "materials"});
+  if (method == BedMethod::ballistic) {
+    reader.read_required("count", particles.count, "required with bed.method 'ballistic'");
+    reader.read_required("radius", particles.radius, "required with bed.method 'ballistic'");
+    if (particles.count < 1) reader.check("count must be >= 1");
+    if (!(particles.radius > 0.0)) reader.check("radius must be > 0 (m)");
+  } else {
+    for (const char* key : {"count", "radius"}) {
+      if (reader.find(key) != nullptr) {
+        reader.path_of(key).fail(
+            "not used with bed.method 'file' (the particles come from bed.path); remove it");
+      }
+    }
+  }
+  const Json& list = reader.require("materials");
+  const JsonPath where = reader.path_of("materials");
+  if (!list.is_array()) where.fail("must be an array of materials, got " + describe(list));
+  if (list.empty()) where.fail("must list at least one material");
+  particles.materials.resize(list.size());
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    read_material(list[k], where.element(k), particles.materials[k]);
+  }
+  if (method == BedMethod::ballistic) {
+    double sum = 0.0;
+    for (const MaterialEntry& entry : particles.materials) sum += entry.fraction;
+    if (std::abs(sum - 1.0) > kFractionSumTolerance) {
+      where.fail(
+          fmt::format("fractions must sum to 1 (within {}), got {}", kFractionSumTolerance, sum));
+    }
+  }
+}
+
+void read_die(const ObjectReader& top, DieConfig& die) {
+  const ObjectReader reader(top.require("die"), top.path_of("die"), {"diameter"});
+  reader.read_required("diameter", die.diameter);
+  if (!(die.diameter > 0.0)) reader.check("diameter must be > 0 (m)");
+}
+
+void read_law(const ObjectReader& top, LawConfig& law) {
+  const Json* value = top.find("law");
+  if (value == nullptr) return;
+  const ObjectReader reader(*value, top.path_of("law"),
+                            {"type", "tolerance", "max_iterations", "anderson_depth", "relaxation",
+                             "near_gap", "min_half_angle_sine", "divergence_radii"});
+  std::string type = to_string(law.type);
+  reader.read("type", type);
+  law.type = parse_enum(reader, "type", type, law_from_string);
+  NonlocalOptions& options = law.nonlocal;
+  reader.read("tolerance", options.tolerance);
+  reader.read("max_iterations", options.max_iterations);
+  reader.read("anderson_depth", options.anderson_depth);
+  reader.read("relaxation", options.relaxation);
+  reader.read("near_gap", options.near_gap);
+  reader.read("min_half_angle_sine", options.min_half_angle_sine);
+  reader.read("divergence_radii", options.divergence_radii);
+  reader.check(options.validate());
+}
+
+void read_compaction(const ObjectReader& top, CompactionOptions& compaction) {
+  const Json* value = top.find("compaction");
+  if (value == nullptr) return;
+  const ObjectReader reader(
+      *value, top.path_of("compaction"),
+      {"steps", "final_relative_density", "schedule", "densities", "max_bisections"});
+  reader.read("steps", compaction.steps);
+  reader.read("final_relative_density", compaction.final_relative_density);
+  std::string schedule = to_string(compaction.schedule);
+  reader.read("schedule", schedule);
+  compaction.schedule = parse_enum(reader, "schedule", schedule, schedule_from_string);
+  if (compaction.schedule != Schedule::list && reader.find("densities") != nullptr) {
+    reader.path_of("densities").fail("only with compaction.schedule 'list'");
+  }
+  reader.read("densities", compaction.densities);
+  reader.read("max_bisections", compaction.max_bisections);
+  reader.check(compaction.validate());
+}
+
+void read_solver(const ObjectReader& top, EquilibriumOptions& solver) {
+  const Json* value = top.find("solver");
+  if (value == nullptr) return;
+  const ObjectReader reader(
+      *value, top.path_of("solver"),
+      {"force_tolerance", "absolute_force_floor", "max_iterations", "linear_tolerance",
+       "max_linear_iterations", "trust_radius", "neighbour_skin", "relaxation_iterations",
+       "relaxation_target", "threads"});
+  reader.read("force_tolerance", solver.force_tolerance);
+  reader.read("absolute_force_floor", solver.absolute_force_floor);
+  reader.read("max_iterations", solver.max_iterations);
+  reader.read("linear_tolerance", solver.linear_tolerance);
+  reader.read("max_linear_iterations", solver.max_linear_iterations);
+  reader.read("trust_radius", solver.trust_radius);
+  reader.read("neighbour_skin", solver.neighbour_skin);
+  reader.read("relaxation_iterations", solver.relaxation_iterations);
+  reader.read("relaxation_target", solver.relaxation_target);
+  reader.read("threads", solver.threads);
+  reader.check(solver.validate());
+}
+
+void read_output(const ObjectReader& top, OutputConfig& output) {
+  const Json* value = top.find("output");
+  if (value == nullptr) return;
+  const ObjectReader reader(*value, top.path_of("output"), {"every", "vtk"});
+  reader.read("every", output.every);
+  reader.read("vtk", output.vtk);
+  if (output.every < 1) reader.check("every must be >= 1");
+}
+
+// A generated bed must fit its die (see config_io.hpp for the bound and its reason).
+void check_ballistic_bed(const ObjectReader& top, const SimulationConfig& config) {
+  const double radius = config.particles.radius;
+  const double die_radius = 0.5 * config.die.diameter;
+  if (!(config.die.diameter > 2.0 * radius)) {
+    top.path_of("die")
+        .key("diameter")
+        .fail(fmt::format("must exceed the particle diameter 2 x particles.radius = {} m, got {}",
+                          2.0 * radius, config.die.diameter));
+  }
+  // N <= phi (pi Rd^2 x k 2R) / ((4/3) pi R^3) = 1.5 phi k (Rd/R)^2
+  const double max_count = 1.5 * kMaxPackingFraction * kMaxColumnDiameters * (die_radius / radius) *
+                           (die_radius / radius);
+  if (config.particles.count > max_count) {
+    top.path_of("particles")
+        .key("count")
+        .fail(fmt::format(
+            "{} spheres of radius {} m cannot form a bed in a die of diameter {} m (at most {:.0f} "
+            "fit at packing fraction {} in a column {} diameters high)",
+            config.particles.count, radius, config.die.diameter, std::floor(max_count),
+            kMaxPackingFraction, kMaxColumnDiameters));
+  }
+}
+
+}  // namespace
+
+SimulationConfig config_from_json(const Json& value, const std::filesystem::path& base_dir,
+                                  const JsonPath& where) {
+  const ObjectReader top(value, where,
+                         {"particles", "die", "bed", "law", "compaction", "solver", "output"});
+  SimulationConfig config;
+  // The bed method decides what the particles section must hold, so it is read first.
+  read_bed(top, base_dir, config.bed);
+  read_particles(top, config.bed.method, config.particles);
+  read_die(top, config.die);
+  read_law(top, config.law);
+  read_compaction(top, config.compaction);
+  read_solver(top, config.solver);
+  read_output(top, config.output);
+  if (config.bed.method == BedMethod::ballistic) check_ballistic_bed(top, config);
+  return config;
+}
+
+OrderedJson config_to_json_value(const SimulationConfig& config) {
+  OrderedJson particles = OrderedJson::object();
+  if (config.bed.method == BedMethod::ballistic) {
+    particles["count"] = config.particles.count;
+    particles["radius"] = config.particles.radius;
+  }
+  OrderedJson materials = OrderedJson::array();
+  for (const MaterialEntry& entry : config.particles.materials) {
+    OrderedJson material;
+    material["young_modulus"] = entry.material.young_modulus;
+    material["poisson_ratio"] = entry.material.poisson_ratio;
+    material["fraction"] = entry.fraction;
+    materials.push_back(std::move(material));
+  }
+  particles["materials"] = std::move(materials);
+
+  OrderedJson bed;
+  bed["method"] = to_string(config.bed.method);
+  if (config.bed.method == BedMethod::ballistic) {
+    bed["seed"] = config.bed.seed;
+  } else {
+    bed["path"] = config.bed.path.string();
+    if (config.bed.z_lower) bed["z_lower"] = *config.bed.z_lower;
+    if (config.bed.z_upper) bed["z_upper"] = *config.bed.z_upper;
+  }
+
+  const NonlocalOptions& nonlocal = config.law.nonlocal;
+  OrderedJson law;
+  law["type"] = to_string(config.law.type);
+  law["tolerance"] = nonlocal.tolerance;
+  law["max_iterations"] = nonlocal.max_iterations;
+  law["anderson_depth"] = nonlocal.anderson_depth;
+  law["relaxation"] = nonlocal.relaxation;
+  law["near_gap"] = nonlocal.near_gap;
+  law["min_half_angle_sine"] = nonlocal.min_half_angle_sine;
+  law["divergence_radii"] = nonlocal.divergence_radii;
+
+  const CompactionOptions& compaction = config.compaction;
+  OrderedJson compaction_json;
+  compaction_json["steps"] = compaction.steps;
+  compaction_json["final_relative_density"] = compaction.final_relative_density;
+  compaction_json["schedule"] = to_string(compaction.schedule);
+  if (compaction.schedule == Schedule::list) compaction_json["densities"] = compaction.densities;
+  compaction_json["max_bisections"] = compaction.max_bisections;
+
+  const EquilibriumOptions& solver = config.solver;
+  OrderedJson solver_json;
+  solver_json["force_tolerance"] = solver.force_tolerance;
+  solver_json["absolute_force_floor"] = solver.absolute_force_floor;
+  solver_json["max_iterations"] = solver.max_iterations;
+  solver_json["linear_tolerance"] = solver.linear_tolerance;
+  solver_json["max_linear_iterations"] = solver.max_linear_iterations;
+  solver_json["trust_radius"] = solver.trust_radius;
+  solver_json["neighbour_skin"] = solver.neighbour_skin;
+  solver_json["relaxation_iterations"] = solver.relaxation_iterations;
+  solver_json["relaxation_target"] = solver.relaxation_target;
+  solver_json["threads"] = solver.threads;
+
+  OrderedJson output;
+  output["every"] = config.output.every;
+  output["vtk"] = config.output.vtk;
+
+  OrderedJson root;
+  root["particles"] = std::move(particles);
+  root["die"]["diameter"] = config.die.diameter;
+  root["bed"] = std::move(bed);
+  root["law"] = std::move(law);
+  root["compaction"] = std::move(compaction_json);
+  root["solver"] = std::move(solver_json);
+  root["output"] = std::move(output);
+  return root;
+}
+
+}  // namespace detail
+
+SimulationConfig read_config(const std::filesystem::path& file) {
+  const std::string text = detail::read_input_file(file);
+  const std::filesystem::path parent = file.parent_path();
+  return parse_config(text, parent.empty() ? std::filesystem::path(".") : parent, file.string());
+}
+
+SimulationConfig parse_config(std::string_view json_text, const std::filesystem::path& base_dir,
+                              std::string_view source_name) {
+  const std::string source(source_name);
+  const detail::Json root = detail::parse_strict(json_text, source);
+  return detail::config_from_json(root, base_dir, detail::JsonPath(source));
+}
+
+std::string config_to_json(const SimulationConfig& config) {
+  return detail::config_to_json_value(config).dump(2) + "\n";
+}
+
+}  // namespace gcm::io

@@ -1,0 +1,50 @@
+#pragma once
+// The compaction protocol: the upper punch moves down in load steps; each step is a
+// static equilibrium started from an affine prediction of the previous frame.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gcm/core/frame.hpp"
+#include "gcm/core/options.hpp"
+#include "gcm/solver/contact_law.hpp"
+#include "gcm/solver/equilibrium.hpp"
+
+namespace gcm::solver {
+
+/// What one load step did.
+struct StepReport {
+  int step = 0;                    ///< 1..N
+  int substeps = 1;                ///< 1, or 2^k after k bisections of a failed step
+  EquilibriumSummary equilibrium;  ///< of the last substep (iterations summed over substeps)
+  double upper_punch_force = 0.0;  ///< N
+  double lower_punch_force = 0.0;  ///< N
+  double die_wall_force = 0.0;     ///< N
+  double seconds = 0.0;            ///< wall time of the step
+};
+
+/// Upper punch positions z_upper[k], k = 0..N (k = 0: the bed's), m. The lower punch
+/// stays. Displacement schedule: uniform in z_upper; density: uniform in rho; list:
+/// the given densities (N = their count). Throws InputError when the final density
+/// is not above the bed's.
+std::vector<double> punch_schedule(const Packing& packing, const Die& bed_die,
+                                   const CompactionOptions& options);
+
+/// The frame of an equilibrium state: active contacts (g + gNL > 0) with their forces.
+Frame make_frame(const EquilibriumState& state, int step, std::string_view law_name,
+                 double residual, bool converged);
+
+/// Evaluates forces at the bed's positions without moving anything: frame 0.
+Frame initial_frame(const Packing& packing, const Die& die, const ContactLaw& law,
+                    const EquilibriumOptions& options);
+
+/// One load step from `previous` (positions, punches, gNL of its contacts: nothing
+/// else, so a resumed run repeats an uninterrupted one bit for bit) to the upper punch
+/// at `z_upper`. A step that does not converge is retried from `previous` with 2, 4,
+/// ... 2^max_bisections sub-steps. On success returns true and sets `next`; otherwise
+/// `report.equilibrium` says why.
+bool compaction_step(const Frame& previous, const std::vector<Material>& materials, double z_upper,
+                     const ContactLaw& law, const CompactionOptions& compaction,
+                     const EquilibriumOptions& equilibrium, Frame& next, StepReport& report);
+
+}  // namespace gcm::solver

@@ -1,0 +1,51 @@
+#pragma once
+// Contact laws behind one interface and one registration table (DESIGN.md section 2).
+// Every law gives the force P = n_H (g + gNL)_+^(3/2); a law decides the nonlocal
+// term gNL, which is many-body, so the interface works on the whole network.
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gcm/core/options.hpp"
+#include "gcm/solver/contact_network.hpp"
+
+namespace gcm::solver {
+
+/// Outcome of solving gNL at fixed positions.
+struct NonlocalSummary {
+  bool converged = true;   ///< false: "no nonlocal equilibrium" (diverged or stalled)
+  int iterations = 0;      ///< fixed-point iterations done
+  double change = 0.0;     ///< last max |gNL update| / max(g + gNL)
+  int clamped_angles = 0;  ///< couplings whose sin(theta/2) was clamped
+  std::string message;     ///< why it did not converge
+};
+
+class ContactLaw {
+ public:
+  virtual ~ContactLaw() = default;
+  /// The name used in configs and frames ("hertz", "nonlocal").
+  virtual std::string_view name() const = 0;
+  /// Largest gap (m) at which a contact can be active: gNL may close a gap.
+  virtual double reach(double mean_radius) const = 0;
+  /// Solves gNL for every contact of `network` at its current kinematics.
+  /// `nonlocal` has network.size() entries: the warm start on entry, the solution on exit.
+  virtual NonlocalSummary solve_nonlocal(const ContactNetwork& network,
+                                         std::vector<double>& nonlocal) const = 0;
+};
+
+/// One row of the registry: a name and a factory.
+struct ContactLawEntry {
+  std::string_view name;
+  std::unique_ptr<ContactLaw> (*make)(const NonlocalOptions& options);
+};
+
+/// Every registered law, in a fixed order.
+std::span<const ContactLawEntry> contact_laws();
+
+/// The law called `name`; throws InputError listing the registered names otherwise.
+std::unique_ptr<ContactLaw> make_contact_law(std::string_view name,
+                                             const NonlocalOptions& options = {});
+
+}  // namespace gcm::solver

@@ -1,0 +1,82 @@
+#pragma once
+// Static equilibrium of a packing in a die: sum of contact forces on every particle
+// = 0, with the nonlocal terms solved alongside (paper, Algorithms 1 and 2).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "gcm/core/die.hpp"
+#include "gcm/core/options.hpp"
+#include "gcm/core/packing.hpp"
+#include "gcm/solver/contact_law.hpp"
+#include "gcm/solver/contact_network.hpp"
+#include "gcm/solver/mechanics.hpp"
+
+namespace gcm::solver {
+
+/// How a solve ended; each value documents its criterion.
+enum class Termination {
+  converged,                ///< max |net force| <= max(force_tolerance x mean P, floor)
+  max_iterations,           ///< EquilibriumOptions::max_iterations Newton steps without it
+  no_nonlocal_equilibrium,  ///< the nonlocal fixed point has no solution at some iterate
+  non_finite,               ///< NaN or Inf in positions or forces
+  trust_region_collapsed,   ///< the trust radius fell below 1e-12 R: no descent possible
+};
+std::string to_string(Termination termination);
+
+/// What a solve did and how well (returned by every solve; nothing hides in state).
+struct EquilibriumSummary {
+  Termination termination = Termination::max_iterations;
+  std::string message;              ///< human-readable reason
+  int iterations = 0;               ///< accepted + rejected Newton steps
+  int rejected_steps = 0;           ///< trust-region rejections
+  int linear_iterations = 0;        ///< conjugate-gradient iterations, all steps
+  int nonlocal_iterations = 0;      ///< fixed-point iterations, all calls
+  int neighbour_rebuilds = 0;       ///< candidate-list rebuilds
+  int relaxation_phases = 0;        ///< FIRE phases started after Newton stalled
+  int relaxation_iterations = 0;    ///< FIRE iterations, all phases
+  double initial_residual = 0.0;    ///< max |net force| / mean P at the start
+  double residual = 0.0;            ///< max |net force| / mean P at the end (inf if no contact)
+  double max_net_force = 0.0;       ///< N
+  double mean_contact_force = 0.0;  ///< N
+  double force_threshold = 0.0;     ///< N: the criterion in force units
+  bool floor_criterion = false;     ///< converged through the absolute floor (unloaded packing)
+  double seconds = 0.0;             ///< wall time of the solve
+  double seconds_nonlocal = 0.0;    ///< ... of which in the nonlocal fixed point
+  double seconds_linear = 0.0;      ///< ... of which in the linear solves
+  int threads_requested = 0;        ///< EquilibriumOptions::threads (0 = all)
+  int threads_used = 1;             ///< OpenMP threads actually used
+
+  bool converged() const { return termination == Termination::converged; }
+  /// One line: termination, iterations, residual, time.
+  std::string brief_report() const;
+};
+
+/// The unknowns and their contact network: positions, punch positions, gNL per
+/// candidate contact, and the mechanics at the last evaluation.
+struct EquilibriumState {
+  /// Network reach and skin follow the law and options; gNL starts at 0.
+  EquilibriumState(const Packing& packing, const Die& die, const ContactLaw& law,
+                   const EquilibriumOptions& options);
+
+  Eigen::Matrix3Xd positions;  ///< m
+  Die die;                     ///< punch positions are prescribed (displacement control)
+  ContactNetwork network;
+  std::vector<double> nonlocal;  ///< gNL per network contact, m
+  Mechanics mechanics;           ///< at positions and nonlocal after a solve
+};
+
+/// Trust-region Newton on the frozen-gNL energy with gNL refreshed after every
+/// accepted step (the paper's sequential strategy). The step solves H s = F by
+/// Steihaug-Toint preconditioned conjugate gradients (block Jacobi), truncated at
+/// the trust radius or on negative curvature, so rattlers, floppy modes and the
+/// indefinite geometric stiffness never break it. Cost per Newton step: O(M) per CG
+/// iteration. Deterministic for any thread count.
+EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
+                                     const EquilibriumOptions& options);
+
+/// Re-evaluates gNL and the mechanics at the state's positions (no motion): used to
+/// report forces of a given configuration. Returns the fixed point's summary.
+NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law);
+
+}  // namespace gcm::solver

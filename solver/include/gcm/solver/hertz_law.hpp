@@ -1,0 +1,16 @@
+#pragma once
+#include "gcm/solver/contact_law.hpp"
+
+namespace gcm::solver {
+
+/// Hertz theory: independent pair interactions, gNL = 0, P = n_H g_+^(3/2)
+/// (H. Hertz 1882; K. L. Johnson, Contact Mechanics, 1985, section 4.2).
+class HertzLaw final : public ContactLaw {
+ public:
+  std::string_view name() const override { return "hertz"; }
+  double reach(double) const override { return 0.0; }
+  NonlocalSummary solve_nonlocal(const ContactNetwork& network,
+                                 std::vector<double>& nonlocal) const override;
+};
+
+}  // namespace gcm::solver

@@ -1,0 +1,53 @@
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <span>
+#include <vector>
+
+#include "gcm/solver/contact_network.hpp"
+
+namespace gcm::solver {
+
+/// Contact forces, net particle forces and the stiffness of a network at its
+/// current kinematics and given gNL (held fixed: the paper's "frozen" stiffness).
+///
+/// The stiffness is kept as one symmetric 3x3 block B_c per contact, the Hessian of
+/// the contact energy (2/5) n_H (g + gNL)_+^(5/2) with respect to x_i:
+///   pair:        B = P' n n^T - (P/r)(I - n n^T)      (H_ii = H_jj = B, H_ij = -B)
+///   punch:       B = P' e_z e_z^T
+///   die wall:    B = P' e e^T + (P/r_i)(I_xy - e e^T)   (the normal turns with the particle)
+/// with P' = (3/2) n_H delta^(1/2). The force Jacobian of PHYSICS.md is K = dF/dx = -H.
+struct Mechanics {
+  std::vector<double> force;           ///< P per contact, N
+  std::vector<double> slope;           ///< dP/d(delta) per contact, N/m
+  std::vector<Eigen::Matrix3d> block;  ///< B_c, N/m (empty without stiffness)
+  Eigen::Matrix3Xd net_force;          ///< sum of contact forces on each particle, N
+  double energy = 0.0;                 ///< elastic energy at frozen gNL, J
+  double lower_punch_force = 0.0;      ///< sum of P on the lower punch, N
+  double upper_punch_force = 0.0;      ///< sum of P on the upper punch, N
+  double die_wall_force = 0.0;         ///< sum of P on the die wall, N
+  int active_contacts = 0;             ///< contacts with P > 0
+  double mean_contact_force = 0.0;     ///< mean P over active contacts, N
+
+  /// Largest |net force| over particles, N.
+  double max_net_force() const;
+};
+
+/// Evaluates `mechanics` for `network` (kinematics up to date) and `nonlocal` (one
+/// gNL per contact). O(M), parallel, deterministic for any thread count.
+void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
+                        bool with_stiffness, Mechanics& mechanics);
+
+/// y = H v for the energy Hessian H = -K (v, y of size 3N, particle-major). O(M).
+void apply_hessian(const ContactNetwork& network, const Mechanics& mechanics,
+                   const Eigen::VectorXd& v, Eigen::VectorXd& y);
+
+/// The 3x3 diagonal blocks of H, one per particle (for block-Jacobi preconditioning).
+std::vector<Eigen::Matrix3d> hessian_diagonal_blocks(const ContactNetwork& network,
+                                                     const Mechanics& mechanics);
+
+/// K = dF/dx (N/m) as a 3N x 3N sparse matrix assembled from the blocks.
+Eigen::SparseMatrix<double> stiffness_matrix(const ContactNetwork& network,
+                                             const Mechanics& mechanics);
+
+}  // namespace gcm::solver

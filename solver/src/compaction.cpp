@@ -1,0 +1,170 @@
+#include "gcm/solver/compaction.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "gcm/core/error.hpp"
+#include "gcm/solver/hertz.hpp"
+
+namespace gcm::solver {
+namespace {
+
+Packing packing_of(const Frame& frame, const std::vector<Material>& materials) {
+  Packing packing = frame.packing;
+  packing.materials = materials;
+  return packing;
+}
+
+// gNL warm start from a frame's contacts; both lists are sorted by (i, j).
+void warm_start(const Frame& frame, EquilibriumState& state) {
+  const ContactNetwork& network = state.network;
+  const ContactSet& contacts = frame.contacts;
+  state.nonlocal.assign(network.size(), 0.0);
+  int k = 0;
+  for (int c = 0; c < network.size(); ++c) {
+    while (k < contacts.size() &&
+           (contacts.i[k] < network.first[c] ||
+            (contacts.i[k] == network.first[c] && contacts.j[k] < network.second[c]))) {
+      ++k;
+    }
+    if (k < contacts.size() && contacts.i[k] == network.first[c] &&
+        contacts.j[k] == network.second[c]) {
+      state.nonlocal[c] = contacts.nonlocal[k];
+    }
+  }
+}
+
+// Affine prediction: stretch z about the lower punch to the new punch separation.
+void predict(EquilibriumState& state, double z_upper) {
+  const double ratio = (z_upper - state.die.z_lower) / state.die.height();
+  state.positions.row(2) =
+      ((state.positions.row(2).array() - state.die.z_lower) * ratio + state.die.z_lower).matrix();
+  state.die.z_upper = z_upper;
+}
+
+void accumulate(EquilibriumSummary& total, const EquilibriumSummary& part) {
+  const EquilibriumSummary sum = total;
+  total = part;
+  total.iterations += sum.iterations;
+  total.rejected_steps += sum.rejected_steps;
+  total.linear_iterations += sum.linear_iterations;
+  total.nonlocal_iterations += sum.nonlocal_iterations;
+  total.neighbour_rebuilds += sum.neighbour_rebuilds;
+  total.seconds += sum.seconds;
+  total.seconds_linear += sum.seconds_linear;
+  total.seconds_nonlocal += sum.seconds_nonlocal;
+}
+
+}  // namespace
+
+std::vector<double> punch_schedule(const Packing& packing, const Die& bed_die,
+                                   const CompactionOptions& options) {
+  const double initial_density = relative_density(packing, bed_die);
+  std::vector<double> densities;
+  if (options.schedule == Schedule::list) {
+    densities = options.densities;
+  } else {
+    for (int k = 1; k <= options.steps; ++k) {
+      densities.push_back(initial_density +
+                          (options.final_relative_density - initial_density) * k / options.steps);
+    }
+  }
+  const double final_density = densities.back();
+  if (!(final_density > initial_density) || densities.front() <= initial_density) {
+    throw InputError(fmt::format(
+        "compaction: the densities must exceed the bed's relative density {:.6f} (final {:.6f})",
+        initial_density, final_density));
+  }
+  std::vector<double> heights{bed_die.z_upper};
+  const double final_height = height_for_density(packing, bed_die, final_density);
+  for (int k = 1; k <= static_cast<int>(densities.size()); ++k) {
+    if (options.schedule == Schedule::displacement) {
+      const double fraction = static_cast<double>(k) / static_cast<double>(densities.size());
+      heights.push_back(bed_die.z_upper +
+                        (bed_die.z_lower + final_height - bed_die.z_upper) * fraction);
+    } else {
+      heights.push_back(bed_die.z_lower + height_for_density(packing, bed_die, densities[k - 1]));
+    }
+  }
+  return heights;
+}
+
+Frame make_frame(const EquilibriumState& state, int step, std::string_view law_name,
+                 double residual, bool converged) {
+  Frame frame;
+  frame.step = step;
+  frame.die = state.die;
+  frame.law = std::string(law_name);
+  frame.residual = residual;
+  frame.converged = converged;
+  frame.packing.positions = state.positions;
+  frame.packing.radii = state.network.radius;
+  const ContactNetwork& network = state.network;
+  const Mechanics& mechanics = state.mechanics;
+  frame.contacts.reserve(mechanics.active_contacts);
+  for (int c = 0; c < network.size(); ++c) {
+    const double delta = network.gap[c] + state.nonlocal[c];
+    if (!(delta > 0.0)) continue;
+    frame.contacts.push_back(network.first[c], network.second[c], network.gap[c], state.nonlocal[c],
+                             mechanics.force[c], contact_radius(network.reduced_radius[c], delta));
+  }
+  return frame;
+}
+
+Frame initial_frame(const Packing& packing, const Die& die, const ContactLaw& law,
+                    const EquilibriumOptions& options) {
+  EquilibriumState state(packing, die, law, options);
+  const NonlocalSummary nonlocal = evaluate_state(state, law);
+  const double mean = state.mechanics.mean_contact_force;
+  const double residual = mean > 0.0 ? state.mechanics.max_net_force() / mean : 0.0;
+  const double floor = options.absolute_force_floor * packing.material_of(0).young_modulus *
+                       packing.radii.mean() * packing.radii.mean();
+  const bool converged = nonlocal.converged && state.mechanics.max_net_force() <=
+                                                   std::max(options.force_tolerance * mean, floor);
+  Frame frame = make_frame(state, 0, law.name(), residual, converged);
+  frame.packing.material = packing.material;
+  frame.relative_density = relative_density(packing, die);
+  return frame;
+}
+
+bool compaction_step(const Frame& previous, const std::vector<Material>& materials, double z_upper,
+                     const ContactLaw& law, const CompactionOptions& compaction,
+                     const EquilibriumOptions& equilibrium, Frame& next, StepReport& report) {
+  const auto start = std::chrono::steady_clock::now();
+  const Packing packing = packing_of(previous, materials);
+  report = StepReport{};
+  report.step = previous.step + 1;
+  for (int bisection = 0; bisection <= compaction.max_bisections; ++bisection) {
+    const int substeps = 1 << bisection;
+    report.substeps = substeps;
+    EquilibriumState state(packing, previous.die, law, equilibrium);
+    warm_start(previous, state);
+    EquilibriumSummary total;
+    bool ok = true;
+    for (int sub = 1; sub <= substeps && ok; ++sub) {
+      const double target =
+          previous.die.z_upper + (z_upper - previous.die.z_upper) * sub / substeps;
+      predict(state, target);
+      const EquilibriumSummary summary = solve_equilibrium(state, law, equilibrium);
+      accumulate(total, summary);
+      ok = summary.converged();
+    }
+    report.equilibrium = total;
+    if (!ok) continue;
+    next = make_frame(state, report.step, law.name(), total.residual, true);
+    next.packing.material = previous.packing.material;
+    next.relative_density = relative_density(packing, state.die);
+    report.upper_punch_force = state.mechanics.upper_punch_force;
+    report.lower_punch_force = state.mechanics.lower_punch_force;
+    report.die_wall_force = state.mechanics.die_wall_force;
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return true;
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return false;
+}
+
+}  // namespace gcm::solver

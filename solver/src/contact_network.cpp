@@ -1,0 +1,164 @@
+#include "gcm/solver/contact_network.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gcm/solver/hertz.hpp"
+#include "gcm/solver/neighbour_search.hpp"
+#include "reduction.hpp"
+
+namespace gcm::solver {
+
+ContactNetwork::ContactNetwork(const Packing& packing, double reach, double skin)
+    : radius(packing.radii), reach_(reach), skin_(skin) {
+  material.reserve(packing.size());
+  for (int p = 0; p < packing.size(); ++p) material.push_back(packing.material_of(p));
+}
+
+void ContactNetwork::rebuild(const Eigen::Matrix3Xd& positions, const Die& die,
+                             std::vector<double>* carried) {
+  const int count = particle_count();
+  const double cutoff = reach_ + skin_;
+  const PairList pairs = find_pairs(positions, radius, cutoff);
+
+  std::vector<int> old_first, old_second;
+  if (carried != nullptr) {
+    old_first.swap(first);
+    old_second.swap(second);
+  }
+  first.clear();
+  second.clear();
+  first.reserve(pairs.pair_count() + count / 4);
+  second.reserve(pairs.pair_count() + count / 4);
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d x = positions.col(i);
+    const double r = radius[i];
+    // Walls first, in increasing id (die -3, upper -2, lower -1), then pairs.
+    if (std::hypot(x.x(), x.y()) + r - die.radius > -cutoff) {
+      first.push_back(i);
+      second.push_back(kDieWall);
+    }
+    if (x.z() + r - die.z_upper > -cutoff) {
+      first.push_back(i);
+      second.push_back(kUpperPunch);
+    }
+    if (r - (x.z() - die.z_lower) > -cutoff) {
+      first.push_back(i);
+      second.push_back(kLowerPunch);
+    }
+    for (int k = pairs.offsets[i]; k < pairs.offsets[i + 1]; ++k) {
+      first.push_back(i);
+      second.push_back(pairs.partners[k]);
+    }
+  }
+
+  set_topology();
+
+  if (carried != nullptr) {
+    // Both lists are sorted by (first, second): merge.
+    const int contacts = size();
+    std::vector<double> values(contacts, 0.0);
+    std::size_t k = 0;
+    for (int c = 0; c < contacts; ++c) {
+      while (k < old_first.size() &&
+             (old_first[k] < first[c] || (old_first[k] == first[c] && old_second[k] < second[c]))) {
+        ++k;
+      }
+      if (k < old_first.size() && old_first[k] == first[c] && old_second[k] == second[c] &&
+          k < carried->size()) {
+        values[c] = (*carried)[k];
+      }
+    }
+    carried->swap(values);
+  }
+
+  built_positions_ = positions;
+  built_die_ = die;
+  update(positions, die);
+}
+
+void ContactNetwork::set_topology() {
+  const int count = particle_count();
+  const int contacts = size();
+  hertz.resize(contacts);
+  reduced_radius.resize(contacts);
+  for (int c = 0; c < contacts; ++c) {
+    const int i = first[c];
+    const int j = second[c];
+    if (is_wall(j)) {
+      hertz[c] = hertz_wall_coefficient(material[i], radius[i]);
+      reduced_radius[c] = radius[i];
+    } else {
+      hertz[c] = hertz_pair_coefficient(material[i], radius[i], material[j], radius[j]);
+      reduced_radius[c] = 1.0 / (1.0 / radius[i] + 1.0 / radius[j]);
+    }
+  }
+
+  incidence_offset.assign(count + 1, 0);
+  for (int c = 0; c < contacts; ++c) {
+    ++incidence_offset[first[c] + 1];
+    if (!is_wall(second[c])) ++incidence_offset[second[c] + 1];
+  }
+  for (int p = 0; p < count; ++p) incidence_offset[p + 1] += incidence_offset[p];
+  incidence.resize(incidence_offset[count]);
+  std::vector<int> fill(incidence_offset.begin(), incidence_offset.end() - 1);
+  // Contacts are sorted by (first, second), so each particle's list comes out sorted.
+  for (int c = 0; c < contacts; ++c) {
+    incidence[fill[first[c]]++] = c;
+    if (!is_wall(second[c])) incidence[fill[second[c]]++] = c;
+  }
+  for (int p = 0; p < count; ++p) {
+    std::sort(incidence.begin() + incidence_offset[p], incidence.begin() + incidence_offset[p + 1]);
+  }
+}
+
+bool ContactNetwork::needs_rebuild(const Eigen::Matrix3Xd& positions, const Die& die) const {
+  if (built_positions_.cols() != positions.cols() || die.radius != built_die_.radius) return true;
+  const double moved =
+      positions.cols() == 0 ? 0.0 : (positions - built_positions_).colwise().norm().maxCoeff();
+  const double punch_moved = std::max(std::abs(die.z_lower - built_die_.z_lower),
+                                      std::abs(die.z_upper - built_die_.z_upper));
+  return 2.0 * moved > skin_ || moved + punch_moved > skin_;
+}
+
+void ContactNetwork::update(const Eigen::Matrix3Xd& positions, const Die& die) {
+  const int contacts = size();
+  normal.resize(contacts);
+  distance.resize(contacts);
+  gap.resize(contacts);
+#pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
+  for (int c = 0; c < contacts; ++c) {
+    const int i = first[c];
+    const Eigen::Vector3d xi = positions.col(i);
+    switch (second[c]) {
+      case kLowerPunch:
+        normal[c] = Eigen::Vector3d::UnitZ();
+        distance[c] = 0.0;
+        gap[c] = radius[i] - (xi.z() - die.z_lower);
+        break;
+      case kUpperPunch:
+        normal[c] = -Eigen::Vector3d::UnitZ();
+        distance[c] = 0.0;
+        gap[c] = xi.z() + radius[i] - die.z_upper;
+        break;
+      case kDieWall: {
+        const double r = std::hypot(xi.x(), xi.y());
+        normal[c] = r > 0.0 ? Eigen::Vector3d(-xi.x() / r, -xi.y() / r, 0.0)
+                            : Eigen::Vector3d(-1.0, 0.0, 0.0);
+        distance[c] = r;
+        gap[c] = r + radius[i] - die.radius;
+        break;
+      }
+      default: {
+        const int j = second[c];
+        const Eigen::Vector3d d = xi - positions.col(j);
+        const double r = d.norm();
+        normal[c] = d / r;
+        distance[c] = r;
+        gap[c] = radius[i] + radius[j] - r;
+      }
+    }
+  }
+}
+
+}  // namespace gcm::solver

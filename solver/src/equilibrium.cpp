@@ -1,0 +1,398 @@
+#include "gcm/solver/equilibrium.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+
+#include "reduction.hpp"
+
+namespace gcm::solver {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Newton steps in a row that were rejected or cut by the trust region before a
+// relaxation phase starts.
+constexpr int kStallSteps = 5;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double mean_radius(const ContactNetwork& network) {
+  return network.particle_count() > 0 ? network.radius.mean() : 0.0;
+}
+
+double mean_young_modulus(const ContactNetwork& network) {
+  double sum = 0.0;
+  for (const auto& material : network.material) sum += material.young_modulus;
+  return network.material.empty() ? 0.0 : sum / static_cast<double>(network.material.size());
+}
+
+Eigen::Map<const Eigen::VectorXd> flat(const Eigen::Matrix3Xd& matrix) {
+  return {matrix.data(), matrix.size()};
+}
+
+// Inverses of the diagonal blocks of H, made positive definite: an indefinite or
+// empty block (a rattler, a particle held by one contact) gets its eigenvalues
+// replaced by max(|lambda|, floor).
+std::vector<Eigen::Matrix3d> block_jacobi(const ContactNetwork& network,
+                                          const Mechanics& mechanics) {
+  std::vector<Eigen::Matrix3d> blocks = hessian_diagonal_blocks(network, mechanics);
+  double scale = 0.0;
+  for (const auto& block : blocks) scale = std::max(scale, block.diagonal().maxCoeff());
+  const double floor = scale > 0.0 ? 1e-8 * scale : 1.0;
+#pragma omp parallel for schedule(static) if (static_cast <int>(blocks.size()) >= \
+                                              detail::kParallelMin)
+  for (int p = 0; p < static_cast<int>(blocks.size()); ++p) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(blocks[p]);
+    const Eigen::Vector3d inverse = eigen.eigenvalues().cwiseAbs().cwiseMax(floor).cwiseInverse();
+    blocks[p] = eigen.eigenvectors() * inverse.asDiagonal() * eigen.eigenvectors().transpose();
+  }
+  return blocks;
+}
+
+void apply_blocks(const std::vector<Eigen::Matrix3d>& blocks, const Eigen::VectorXd& v,
+                  Eigen::VectorXd& y) {
+  y.resize(v.size());
+#pragma omp parallel for schedule(static) if (static_cast <int>(blocks.size()) >= \
+                                              detail::kParallelMin)
+  for (int p = 0; p < static_cast<int>(blocks.size()); ++p) {
+    y.segment<3>(3 * p) = blocks[p] * v.segment<3>(3 * p);
+  }
+}
+
+// tau >= 0 with |s + tau p| = radius.
+double to_boundary(const Eigen::VectorXd& s, const Eigen::VectorXd& p, double radius) {
+  const double pp = detail::dot(p, p);
+  const double sp = detail::dot(s, p);
+  const double ss = detail::dot(s, s);
+  return (-sp + std::sqrt(std::max(0.0, sp * sp + pp * (radius * radius - ss)))) / pp;
+}
+
+struct CgResult {
+  Eigen::VectorXd step;
+  int iterations = 0;
+  bool interior = false;  // converged inside the trust region: a true Newton step
+};
+
+// Steihaug-Toint truncated PCG for H s = rhs inside |s| <= radius.
+CgResult steihaug(const ContactNetwork& network, const Mechanics& mechanics,
+                  const Eigen::VectorXd& rhs, double radius, double relative_tolerance,
+                  int max_iterations) {
+  const auto preconditioner = block_jacobi(network, mechanics);
+  CgResult result;
+  Eigen::VectorXd& s = result.step;
+  s.setZero(rhs.size());
+  Eigen::VectorXd r = rhs, z, p, hp;
+  apply_blocks(preconditioner, r, z);
+  p = z;
+  double rz = detail::dot(r, z);
+  const double target = relative_tolerance * std::sqrt(detail::dot(rhs, rhs));
+  for (int k = 0; k < max_iterations; ++k) {
+    result.iterations = k + 1;
+    apply_hessian(network, mechanics, p, hp);
+    const double curvature = detail::dot(p, hp);
+    if (curvature <= 0.0) {
+      s += to_boundary(s, p, radius) * p;  // negative curvature: go to the boundary
+      return result;
+    }
+    const double alpha = rz / curvature;
+    Eigen::VectorXd next = s + alpha * p;
+    if (detail::dot(next, next) >= radius * radius) {
+      s += to_boundary(s, p, radius) * p;
+      return result;
+    }
+    s.swap(next);
+    r -= alpha * hp;
+    if (std::sqrt(detail::dot(r, r)) <= target) {
+      result.interior = true;
+      return result;
+    }
+    apply_blocks(preconditioner, r, z);
+    const double rz_next = detail::dot(r, z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return result;
+}
+
+// Brings the network to the state's positions, rebuilding (and carrying gNL) when needed.
+void refresh_network(EquilibriumState& state, EquilibriumSummary& summary) {
+  if (state.network.needs_rebuild(state.positions, state.die)) {
+    state.network.rebuild(state.positions, state.die, &state.nonlocal);
+    ++summary.neighbour_rebuilds;
+  } else {
+    state.network.update(state.positions, state.die);
+  }
+}
+
+}  // namespace
+
+std::string to_string(Termination termination) {
+  switch (termination) {
+    case Termination::converged:
+      return "converged";
+    case Termination::max_iterations:
+      return "max_iterations";
+    case Termination::no_nonlocal_equilibrium:
+      return "no_nonlocal_equilibrium";
+    case Termination::non_finite:
+      return "non_finite";
+    case Termination::trust_region_collapsed:
+      return "trust_region_collapsed";
+  }
+  return "?";
+}
+
+std::string EquilibriumSummary::brief_report() const {
+  return fmt::format(
+      "{}: {} Newton ({} rejected), {} CG, {} fixed-point iterations, residual "
+      "{:.3e} (from {:.3e}), {:.3f} s",
+      to_string(termination), iterations, rejected_steps, linear_iterations, nonlocal_iterations,
+      residual, initial_residual, seconds);
+}
+
+EquilibriumState::EquilibriumState(const Packing& packing, const Die& die_, const ContactLaw& law,
+                                   const EquilibriumOptions& options)
+    : positions(packing.positions),
+      die(die_),
+      network(packing, law.reach(packing.radii.mean()),
+              options.neighbour_skin * packing.radii.mean()) {
+  network.rebuild(positions, die);
+  nonlocal.assign(network.size(), 0.0);
+}
+
+NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law) {
+  EquilibriumSummary ignored;
+  refresh_network(state, ignored);
+  NonlocalSummary nonlocal = law.solve_nonlocal(state.network, state.nonlocal);
+  evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+  return nonlocal;
+}
+
+EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
+                                     const EquilibriumOptions& options) {
+  const auto start = Clock::now();
+  EquilibriumSummary summary;
+  summary.threads_requested = options.threads;
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  summary.threads_used = omp_get_max_threads();
+
+  const double radius = mean_radius(state.network);
+  const double floor =
+      options.absolute_force_floor * mean_young_modulus(state.network) * radius * radius;
+  const double max_trust = radius;
+  double trust = options.trust_radius * radius;
+
+  auto solve_nonlocal = [&]() {
+    const auto t0 = Clock::now();
+    NonlocalSummary result = law.solve_nonlocal(state.network, state.nonlocal);
+    summary.seconds_nonlocal += seconds_since(t0);
+    summary.nonlocal_iterations += result.iterations;
+    return result;
+  };
+  auto finish = [&](Termination termination, std::string message) {
+    summary.termination = termination;
+    summary.message = std::move(message);
+    summary.seconds = seconds_since(start);
+    return summary;
+  };
+  auto measure = [&]() {
+    summary.max_net_force = state.mechanics.max_net_force();
+    summary.mean_contact_force = state.mechanics.mean_contact_force;
+    summary.force_threshold = std::max(options.force_tolerance * summary.mean_contact_force, floor);
+    summary.floor_criterion = summary.force_threshold == floor;
+    summary.residual = summary.mean_contact_force > 0.0
+                           ? summary.max_net_force / summary.mean_contact_force
+                           : (summary.max_net_force > 0.0 ? INFINITY : 0.0);
+  };
+
+  refresh_network(state, summary);
+  if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
+    evaluate_mechanics(state.network, state.nonlocal, false, state.mechanics);
+    measure();
+    return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
+  }
+  evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+  measure();
+  summary.initial_residual = summary.residual;
+  const double initial_force = std::max(summary.max_net_force, 1e-300);
+
+  // FIRE relaxation (Bitzek et al. 2006, with the FIRE 2.0 corrections of Guenole et
+  // al. 2020) for the stretches where Newton's quadratic model fails because contacts
+  // open and close within a step. The mass of a particle is its own stiffness (trace
+  // of its Hessian block / 3), so the time step is dimensionless and about 0.1 of the
+  // stiffest local period whatever the units and loads.
+  int relaxation_budget = options.relaxation_iterations;
+  // Each phase aims 10x lower than the last: if Newton keeps stalling, FIRE alone
+  // finishes the solve.
+  double relaxation_target = options.relaxation_target;
+  auto relax = [&]() -> bool {
+    const int particles = state.network.particle_count();
+    const std::vector<Eigen::Matrix3d> diagonal =
+        hessian_diagonal_blocks(state.network, state.mechanics);
+    Eigen::VectorXd mass(3 * particles);
+    double mass_sum = 0.0;
+    int massive = 0;
+    for (int p = 0; p < particles; ++p) {
+      const double m = diagonal[p].trace() / 3.0;
+      mass.segment<3>(3 * p).setConstant(m);
+      if (m > 0.0) {
+        mass_sum += m;
+        ++massive;
+      }
+    }
+    const double mass_floor = massive > 0 ? 1e-3 * mass_sum / massive : 1.0;
+    mass = mass.cwiseMax(mass_floor);
+    constexpr double kStep = 0.1, kMaxStep = 0.5, kMinStep = 0.005, kAlpha = 0.25;
+    constexpr int kDelay = 20;
+    double dt = kStep, alpha = kAlpha;
+    int positive = 0;
+    Eigen::VectorXd velocity = Eigen::VectorXd::Zero(3 * particles);
+    auto x = [&]() { return Eigen::Map<Eigen::VectorXd>(state.positions.data(), 3 * particles); };
+    while (relaxation_budget > 0) {
+      --relaxation_budget;
+      ++summary.relaxation_iterations;
+      const Eigen::VectorXd force = flat(state.mechanics.net_force);
+      const double power = detail::dot(force, velocity);
+      if (power >= 0.0) {
+        if (++positive > kDelay) {
+          dt = std::min(1.1 * dt, kMaxStep);
+          alpha *= 0.99;
+        }
+      } else {
+        positive = 0;
+        dt = std::max(0.5 * dt, kMinStep);
+        alpha = kAlpha;
+        x() -= 0.5 * dt * velocity;
+        velocity.setZero();
+      }
+      velocity += dt * force.cwiseQuotient(mass);
+      if (power >= 0.0) {
+        const double force_norm = std::sqrt(detail::dot(force, force));
+        if (force_norm > 0.0) {
+          velocity = (1.0 - alpha) * velocity +
+                     (alpha * std::sqrt(detail::dot(velocity, velocity)) / force_norm) * force;
+        }
+      }
+      x() += dt * velocity;
+      refresh_network(state, summary);
+      if (!solve_nonlocal().converged) return false;
+      evaluate_mechanics(state.network, state.nonlocal, false, state.mechanics);
+      measure();
+      // A contact that closes makes its particles stiffer than their mass assumed:
+      // masses only grow, which keeps the explicit integration stable.
+      for (int p = 0; p < particles; ++p) {
+        double stiffness = 0.0;
+        for (int c : state.network.contacts_of(p)) stiffness += state.mechanics.slope[c];
+        if (stiffness > mass[3 * p]) mass.segment<3>(3 * p).setConstant(stiffness);
+      }
+      if (!std::isfinite(summary.max_net_force)) return false;
+      if (summary.max_net_force <=
+          std::max(summary.force_threshold, relaxation_target * summary.mean_contact_force)) {
+        break;
+      }
+    }
+    relaxation_target *= 0.1;
+    evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+    measure();
+    return true;
+  };
+
+  Mechanics trial;
+  Eigen::Matrix3Xd trial_positions;
+  int rejected_in_a_row = 0;
+  for (;;) {
+    if (!std::isfinite(summary.max_net_force) || !state.positions.allFinite()) {
+      return finish(Termination::non_finite, "NaN or Inf in the positions or forces");
+    }
+    if (summary.max_net_force <= summary.force_threshold) {
+      return finish(Termination::converged,
+                    fmt::format("max net force {:.3e} N <= {:.3e} N", summary.max_net_force,
+                                summary.force_threshold));
+    }
+    if (summary.iterations >= options.max_iterations) {
+      return finish(
+          Termination::max_iterations,
+          fmt::format("no equilibrium after {} Newton steps: max net force {:.3e} N > "
+                      "{:.3e} N",
+                      summary.iterations, summary.max_net_force, summary.force_threshold));
+    }
+    ++summary.iterations;
+
+    // Inexact Newton: the linear tolerance tightens as the residual falls.
+    const Eigen::VectorXd force = flat(state.mechanics.net_force);
+    const double forcing =
+        std::min(options.linear_tolerance, std::sqrt(summary.max_net_force / initial_force));
+    const auto t0 = Clock::now();
+    const CgResult cg = steihaug(state.network, state.mechanics, force, trust,
+                                 std::max(forcing, 1e-12), options.max_linear_iterations);
+    summary.seconds_linear += seconds_since(t0);
+    summary.linear_iterations += cg.iterations;
+    const Eigen::VectorXd& step = cg.step;
+    Eigen::VectorXd hs;
+    apply_hessian(state.network, state.mechanics, step, hs);
+    const double predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
+    const double step_norm = std::sqrt(detail::dot(step, step));
+
+    // Trial point at frozen gNL.
+    trial_positions = state.positions;
+    Eigen::Map<Eigen::VectorXd>(trial_positions.data(), trial_positions.size()) += step;
+    std::swap(state.positions, trial_positions);
+    refresh_network(state, summary);
+    evaluate_mechanics(state.network, state.nonlocal, true, trial);
+    const double energy_now = state.mechanics.energy;
+    double actual = energy_now - trial.energy;
+    // Near convergence the energy difference drowns in round-off: use the
+    // trapezoidal work of the forces along the step instead (exact for quadratics).
+    if (std::abs(predicted) < 1e-10 * std::abs(energy_now)) {
+      actual = 0.5 * (detail::dot(force, step) + detail::dot(flat(trial.net_force), step));
+    }
+    const double ratio = predicted > 0.0 ? actual / predicted : -1.0;
+
+    if (ratio < 0.25) {
+      trust = 0.25 * step_norm;
+    } else if (ratio > 0.75 && step_norm >= 0.99 * trust) {
+      trust = std::min(2.0 * trust, max_trust);
+    }
+    if (ratio > 1e-4 && std::isfinite(trial.energy)) {
+      // Steps cut by the trust region, one after another, mean Newton is far from its
+      // quadratic regime: count them like rejections.
+      rejected_in_a_row = cg.interior ? 0 : rejected_in_a_row + 1;
+      std::swap(state.mechanics, trial);
+      if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
+        measure();
+        return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
+      }
+      evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+      measure();
+    } else {
+      ++summary.rejected_steps;
+      std::swap(state.positions, trial_positions);
+      refresh_network(state, summary);
+      // The trial may have rebuilt the network: re-evaluate at the restored positions.
+      evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+      ++rejected_in_a_row;
+    }
+    if (rejected_in_a_row >= kStallSteps && relaxation_budget > 0) {
+      ++summary.relaxation_phases;
+      if (!relax()) {
+        return finish(std::isfinite(summary.max_net_force) ? Termination::no_nonlocal_equilibrium
+                                                           : Termination::non_finite,
+                      "relaxation failed: no nonlocal equilibrium or non-finite forces");
+      }
+      rejected_in_a_row = 0;
+      trust = options.trust_radius * radius;
+    } else if (trust < 1e-12 * radius) {
+      return finish(Termination::trust_region_collapsed,
+                    fmt::format("trust radius below 1e-12 R with max net force {:.3e} N",
+                                summary.max_net_force));
+    }
+  }
+}
+
+}  // namespace gcm::solver

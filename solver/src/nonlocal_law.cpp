@@ -1,0 +1,158 @@
+#include "gcm/solver/nonlocal_law.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+
+#include "gcm/solver/hertz.hpp"
+#include "reduction.hpp"
+
+namespace gcm::solver {
+namespace {
+
+// The linear map gNL = A P: for contact c, A's row lists (k, C_p(c,k)) over both
+// particle ends p of c and every other contact k of p. Positions are fixed during a
+// solve, so A is built once per call.
+struct Coupling {
+  std::vector<int> offset;
+  std::vector<int> contact;
+  std::vector<double> compliance;
+  int clamped = 0;
+};
+
+Coupling build_coupling(const ContactNetwork& network, double min_half_angle_sine) {
+  const int count = network.size();
+  Coupling coupling;
+  coupling.offset.assign(count + 1, 0);
+  auto ends = [&](int c, auto&& visit) {
+    visit(network.first[c]);
+    if (!is_wall(network.second[c])) visit(network.second[c]);
+  };
+  for (int c = 0; c < count; ++c) {
+    int n = 0;
+    ends(c, [&](int p) { n += static_cast<int>(network.contacts_of(p).size()) - 1; });
+    coupling.offset[c + 1] = coupling.offset[c] + n;
+  }
+  coupling.contact.resize(coupling.offset[count]);
+  coupling.compliance.resize(coupling.offset[count]);
+  int clamped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : clamped) if (count >= detail::kParallelMin)
+  for (int c = 0; c < count; ++c) {
+    int out = coupling.offset[c];
+    ends(c, [&](int p) {
+      const Eigen::Vector3d dc = network.direction(c, p);
+      for (int k : network.contacts_of(p)) {
+        if (k == c) continue;
+        // s = sin(theta/2) = |d_c - d_k| / 2 for unit directions: no trigonometry.
+        double s = 0.5 * (dc - network.direction(k, p)).norm();
+        if (s < min_half_angle_sine) {
+          s = min_half_angle_sine;
+          ++clamped;
+        }
+        coupling.contact[out] = k;
+        coupling.compliance[out] = nonlocal_compliance(network.material[p], network.radius[p], s);
+        ++out;
+      }
+    });
+  }
+  coupling.clamped = clamped;
+  return coupling;
+}
+
+}  // namespace
+
+NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
+                                            std::vector<double>& nonlocal) const {
+  const int count = network.size();
+  nonlocal.resize(count, 0.0);
+  NonlocalSummary summary;
+  if (count == 0) return summary;
+  const Coupling coupling = build_coupling(network, options_.min_half_angle_sine);
+  summary.clamped_angles = coupling.clamped;
+  const double mean_radius = network.radius.mean();
+  const double divergence_limit = options_.divergence_radii * mean_radius;
+
+  Eigen::VectorXd force(count);
+  // T(gNL) = A P(g + gNL).
+  auto apply = [&](const Eigen::VectorXd& g_nonlocal, Eigen::VectorXd& image) {
+#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+    for (int c = 0; c < count; ++c) {
+      force[c] = hertz_force(network.hertz[c], network.gap[c] + g_nonlocal[c]);
+    }
+#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+    for (int c = 0; c < count; ++c) {
+      double sum = 0.0;
+      for (int e = coupling.offset[c]; e < coupling.offset[c + 1]; ++e) {
+        sum += coupling.compliance[e] * force[coupling.contact[e]];
+      }
+      image[c] = sum;
+    }
+  };
+
+  Eigen::VectorXd current = Eigen::Map<const Eigen::VectorXd>(nonlocal.data(), count);
+  Eigen::VectorXd image(count), residual(count), previous_image(count), previous_residual(count);
+  const int depth = options_.anderson_depth;
+  Eigen::MatrixXd delta_residual(count, std::max(depth, 1)), delta_image(count, std::max(depth, 1));
+  int history = 0;  // columns in use
+  int next = 0;     // ring-buffer slot to write
+  double best = INFINITY;
+
+  for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
+    apply(current, image);
+    summary.iterations = iteration;
+    if (!image.allFinite() || image.cwiseAbs().maxCoeff() > divergence_limit) {
+      summary.converged = false;
+      summary.message = fmt::format(
+          "no nonlocal equilibrium: the fixed point diverged (|gNL| above {} R after {} "
+          "iterations)",
+          options_.divergence_radii, iteration);
+      return summary;
+    }
+    residual = image - current;
+    double largest_overlap = 0.0;
+    for (int c = 0; c < count; ++c) {
+      largest_overlap = std::max(largest_overlap, network.gap[c] + image[c]);
+    }
+    const double scale = std::max(largest_overlap, 1e-15 * mean_radius);
+    const double change = residual.cwiseAbs().maxCoeff() / scale;
+    summary.change = change;
+    if (change <= options_.tolerance) {
+      Eigen::Map<Eigen::VectorXd>(nonlocal.data(), count) = image;
+      return summary;
+    }
+    const double norm = residual.cwiseAbs().maxCoeff();
+    if (norm > 100.0 * best) history = 0;  // Anderson went astray: restart its history
+    best = std::min(best, norm);
+
+    if (depth == 0) {
+      current += options_.relaxation * residual;
+      continue;
+    }
+    if (iteration > 1) {
+      delta_residual.col(next) = residual - previous_residual;
+      delta_image.col(next) = image - previous_image;
+      next = (next + 1) % depth;
+      history = std::min(history + 1, depth);
+    }
+    previous_residual = residual;
+    previous_image = image;
+    if (history == 0) {
+      current += options_.relaxation * residual;
+      continue;
+    }
+    // Type-II Anderson: gamma = argmin |f - dF gamma|, x <- T(x) - dG gamma.
+    const Eigen::MatrixXd f_history = delta_residual.leftCols(history);
+    const Eigen::VectorXd weights = f_history.colPivHouseholderQr().solve(residual);
+    current = image - delta_image.leftCols(history) * weights;
+  }
+  summary.converged = false;
+  summary.message = fmt::format(
+      "no nonlocal equilibrium: the fixed point did not converge in {} iterations (last relative "
+      "change {:.3g})",
+      options_.max_iterations, summary.change);
+  return summary;
+}
+
+}  // namespace gcm::solver

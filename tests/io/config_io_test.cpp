@@ -1,0 +1,434 @@
+#include "gcm/io/config_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "gcm/core/error.hpp"
+#include "scratch_dir.hpp"
+
+namespace gcm::io {
+namespace {
+
+constexpr const char* kParticles =
+    R"({"count": 100, "radius": 1.25e-4,
+        "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35}]})";
+constexpr const char* kDie = R"({"diameter": 0.01})";
+constexpr const char* kFileParticles =
+    R"({"materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35}]})";
+
+/// A config with the given sections; `rest` is appended to the top-level object.
+std::string config(const std::string& particles = kParticles, const std::string& die = kDie,
+                   const std::string& rest = "") {
+  return R"({"particles": )" + particles + R"(, "die": )" + die +
+         (rest.empty() ? "" : ", " + rest) + "}";
+}
+
+std::string particles_with_material(const std::string& material) {
+  return R"({"count": 100, "radius": 1.25e-4, "materials": [)" + material + "]}";
+}
+
+/// The message of the InputError that parse_config throws, or "" when it does not.
+std::string error_of(const std::string& text) {
+  try {
+    parse_config(text, "/base", "config.json");
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// ---- the malformed-config table -------------------------------------------------------
+
+struct MalformedConfig {
+  const char* name;
+  std::string json;
+  const char* message;  // expected substring of the InputError message
+};
+
+// Names the case in ctest's listing instead of dumping its bytes.
+void PrintTo(const MalformedConfig& config, std::ostream* out) {
+  *out << config.name;
+}
+
+class ConfigMalformed : public ::testing::TestWithParam<MalformedConfig> {};
+
+TEST_P(ConfigMalformed, IsAnInputErrorNamingTheKey) {
+  const MalformedConfig& config = GetParam();
+  const std::string message = error_of(config.json);
+  ASSERT_FALSE(message.empty()) << "accepted: " << config.json;
+  EXPECT_TRUE(message.starts_with("config.json: ")) << message;
+  EXPECT_NE(message.find(config.message), std::string::npos)
+      << "message: " << message << "\nexpected to contain: " << config.message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
+}
+
+const MalformedConfig kMalformed[] = {
+    // unknown keys, with suggestions
+    {"unknown_top_level_key", config(kParticles, kDie, R"("partcles": {})"),
+     "config.json: partcles: unknown key (allowed: particles, die, bed, law, compaction, solver, "
+     "output); did you mean 'particles'?"},
+    {"unknown_nested_key",
+     config(R"({"count": 100, "radius": 1.25e-4, "colour": "red", "materials": []})"),
+     "particles.colour: unknown key (allowed: count, radius, materials)"},
+    {"misspelt_key", config(kParticles, R"({"diametre": 0.01})"),
+     "die.diametre: unknown key (allowed: diameter); did you mean 'diameter'?"},
+    {"unknown_material_key",
+     config(particles_with_material(R"({"young_modulus": 7e9, "poisson_ratio": 0.35, "E": 1})")),
+     "particles.materials[0].E: unknown key"},
+    // wrong types
+    {"count_as_string", config(R"({"count": "100", "radius": 1.25e-4, "materials": []})"),
+     "particles.count: must be an integer, got \"100\""},
+    {"count_fractional", config(R"({"count": 100.5, "radius": 1.25e-4, "materials": []})"),
+     "particles.count: must be an integer, got 100.5"},
+    {"count_float_literal", config(R"({"count": 1e12, "radius": 1.25e-4, "materials": []})"),
+     "particles.count: must be an integer, got 1000000000000.0"},
+    {"count_beyond_int", config(R"({"count": 1000000000000, "radius": 1.25e-4, "materials": []})"),
+     "particles.count: must be an integer in [-2147483648, 2147483647], got 1000000000000"},
+    {"young_modulus_as_string",
+     config(particles_with_material(R"({"young_modulus": "7e9", "poisson_ratio": 0.35})")),
+     "particles.materials[0].young_modulus: must be a number, got \"7e9\""},
+    {"young_modulus_boolean",
+     config(particles_with_material(R"({"young_modulus": true, "poisson_ratio": 0.35})")),
+     "particles.materials[0].young_modulus: must be a number, got true"},
+    {"young_modulus_null",
+     config(particles_with_material(R"({"young_modulus": null, "poisson_ratio": 0.35})")),
+     "particles.materials[0].young_modulus: must be a number, got null"},
+    {"young_modulus_overflows_to_infinity",
+     config(particles_with_material(R"({"young_modulus": 1e999, "poisson_ratio": 0.35})")),
+     "particles.materials[0].young_modulus: number overflow parsing '1e999'"},
+    {"integer_field_given_2_0", config(kParticles, kDie, R"("law": {"anderson_depth": 2.0})"),
+     "law.anderson_depth: must be an integer, got 2.0"},
+    {"vtk_as_number", config(kParticles, kDie, R"("output": {"vtk": 1})"),
+     "output.vtk: must be true or false, got 1"},
+    {"force_tolerance_as_string",
+     config(kParticles, kDie, R"("solver": {"force_tolerance": "1e-9"})"),
+     "solver.force_tolerance: must be a number, got \"1e-9\""},
+    {"section_not_an_object", config(kParticles, "0.01"), "die: must be a JSON object, got 0.01"},
+    {"material_not_an_object",
+     config(R"({"count": 100, "radius": 1.25e-4, "materials": [{"young_modulus": 7e9,
+                "poisson_ratio": 0.35}, 3]})"),
+     "particles.materials[1]: must be a JSON object, got 3"},
+    {"materials_not_an_array",
+     config(R"({"count": 100, "radius": 1.25e-4, "materials": {"young_modulus": 7e9}})"),
+     "particles.materials: must be an array of materials"},
+    // ranges
+    {"poisson_ratio_half",
+     config(particles_with_material(R"({"young_modulus": 7e9, "poisson_ratio": 0.5})")),
+     "particles.materials[0].poisson_ratio: must be in (-1, 0.5), got 0.5"},
+    {"poisson_ratio_minus_one",
+     config(particles_with_material(R"({"young_modulus": 7e9, "poisson_ratio": -1})")),
+     "particles.materials[0].poisson_ratio: must be in (-1, 0.5), got -1"},
+    {"poisson_ratio_0_7",
+     config(particles_with_material(R"({"young_modulus": 7e9, "poisson_ratio": 0.7})")),
+     "particles.materials[0].poisson_ratio: must be in (-1, 0.5), got 0.7"},
+    {"young_modulus_zero",
+     config(particles_with_material(R"({"young_modulus": 0, "poisson_ratio": 0.35})")),
+     "particles.materials[0].young_modulus: must be a finite number > 0 (Pa), got 0"},
+    {"young_modulus_negative",
+     config(particles_with_material(R"({"young_modulus": -7e9, "poisson_ratio": 0.35})")),
+     "particles.materials[0].young_modulus: must be a finite number > 0 (Pa), got -7000000000.0"},
+    {"fraction_zero",
+     config(particles_with_material(
+         R"({"young_modulus": 7e9, "poisson_ratio": 0.35, "fraction": 0})")),
+     "particles.materials[0].fraction: must be in (0, 1], got 0"},
+    {"fractions_not_summing_to_one",
+     config(particles_with_material(
+         R"({"young_modulus": 7e9, "poisson_ratio": 0.35, "fraction": 0.5},
+            {"young_modulus": 7e9, "poisson_ratio": 0.45, "fraction": 0.4})")),
+     "particles.materials: fractions must sum to 1 (within 1e-09), got 0.9"},
+    {"count_zero", config(R"({"count": 0, "radius": 1.25e-4, "materials": []})"),
+     "particles.count: must be >= 1, got 0"},
+    {"radius_zero", config(R"({"count": 100, "radius": 0, "materials": [{"young_modulus": 7e9,
+                "poisson_ratio": 0.35}]})"),
+     "particles.radius: must be > 0 (m), got 0"},
+    {"too_many_particles_for_the_die",
+     config(R"({"count": 2000000, "radius": 1.25e-4, "materials": [{"young_modulus": 7e9,
+                "poisson_ratio": 0.35}]})"),
+     "particles.count: 2000000 spheres of radius 0.000125 m cannot form a bed in a die of "
+     "diameter 0.01 m (at most 1536000 fit"},
+    {"die_smaller_than_a_particle", config(kParticles, R"({"diameter": 0.0002})"),
+     "die.diameter: must exceed the particle diameter 2 x particles.radius = 0.00025 m, got "
+     "0.0002"},
+    {"die_zero", config(kParticles, R"({"diameter": 0})"), "die.diameter: must be > 0 (m), got 0"},
+    {"steps_zero", config(kParticles, kDie, R"("compaction": {"steps": 0})"),
+     "compaction.steps: must be >= 1, got 0"},
+    {"final_density_2_5",
+     config(kParticles, kDie, R"("compaction": {"final_relative_density": 2.5})"),
+     "compaction.final_relative_density: must be in (0, 2], got 2.5"},
+    {"densities_decreasing",
+     config(kParticles, kDie, R"("compaction": {"schedule": "list", "densities": [0.6, 0.59]})"),
+     "compaction.densities: must increase, got [0.6,0.59]"},
+    {"law_tolerance_too_loose", config(kParticles, kDie, R"("law": {"tolerance": 0.1})"),
+     "law.tolerance: must be in (0, 1e-3], got 0.1"},
+    {"threads_negative", config(kParticles, kDie, R"("solver": {"threads": -1})"),
+     "solver.threads: must be in [0, 1024], got -1"},
+    {"every_zero", config(kParticles, kDie, R"("output": {"every": 0})"),
+     "output.every: must be >= 1, got 0"},
+    {"seed_negative", config(kParticles, kDie, R"("bed": {"method": "ballistic", "seed": -1})"),
+     "bed.seed: must be a non-negative integer, got -1"},
+    // enumerations
+    {"law_type_capitalised", config(kParticles, kDie, R"("law": {"type": "Hertz"})"),
+     "law.type: unknown law 'Hertz' (allowed: hertz, nonlocal)"},
+    {"schedule_unknown", config(kParticles, kDie, R"("compaction": {"schedule": "uniform"})"),
+     "compaction.schedule: unknown schedule 'uniform' (allowed: displacement, density, list)"},
+    {"bed_method_unknown", config(kParticles, kDie, R"("bed": {"method": "random"})"),
+     "bed.method: unknown bed method 'random' (allowed: ballistic, file)"},
+    // missing keys and combinations
+    {"missing_particles_section", R"({"die": {"diameter": 0.01}})",
+     "config.json: particles: missing"},
+    {"missing_die_section", R"({"particles": )" + std::string(kParticles) + "}", "die: missing"},
+    {"missing_count",
+     config(R"({"radius": 1.25e-4, "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35}]})"),
+     "particles.count: missing (required with bed.method 'ballistic')"},
+    {"missing_poisson_ratio", config(particles_with_material(R"({"young_modulus": 7e9})")),
+     "particles.materials[0].poisson_ratio: missing"},
+    {"no_materials", config(R"({"count": 100, "radius": 1.25e-4, "materials": []})"),
+     "particles.materials: must list at least one material"},
+    {"file_bed_without_path", config(kFileParticles, kDie, R"("bed": {"method": "file"})"),
+     "bed.path: missing (required with bed.method 'file')"},
+    {"file_bed_with_count",
+     config(kParticles, kDie, R"("bed": {"method": "file", "path": "b.csv"})"),
+     "particles.count: not used with bed.method 'file'"},
+    {"path_with_ballistic_bed", config(kParticles, kDie, R"("bed": {"path": "b.csv"})"),
+     "bed.path: only with bed.method 'file'"},
+    {"seed_with_file_bed",
+     config(kFileParticles, kDie, R"("bed": {"method": "file", "path": "b.csv", "seed": 3})"),
+     "bed.seed: only with bed.method 'ballistic'"},
+    {"punches_in_the_wrong_order",
+     config(kFileParticles, kDie,
+            R"("bed": {"method": "file", "path": "b.csv", "z_lower": 0.01, "z_upper": 0.005})"),
+     "bed.z_upper: must be > bed.z_lower = 0.01 m, got 0.005"},
+    {"densities_without_list_schedule",
+     config(kParticles, kDie, R"("compaction": {"densities": [0.6, 0.7]})"),
+     "compaction.densities: only with compaction.schedule 'list'"},
+    // JSON syntax
+    {"duplicate_key", config(kParticles, kDie, R"("die": {"diameter": 0.02})"),
+     "config.json: die: duplicate key"},
+    {"duplicate_nested_key",
+     config(particles_with_material(
+         R"({"young_modulus": 7e9, "poisson_ratio": 0.35, "poisson_ratio": 0.45})")),
+     "particles.materials[0].poisson_ratio: duplicate key"},
+    {"syntax_error", "{\n  \"particles\": ,\n}",
+     "config.json: invalid JSON: parse error at line 2"},
+    {"comments_are_not_json", "// comment\n" + config(), "config.json: invalid JSON"},
+    {"empty_text", "", "config.json: invalid JSON"},
+    {"top_level_array", "[1, 2]", "config.json: top level: must be a JSON object, got [1,2]"},
+};
+
+INSTANTIATE_TEST_SUITE_P(ConfigTable, ConfigMalformed, ::testing::ValuesIn(kMalformed),
+                         [](const auto& test) { return std::string(test.param.name); });
+
+// ---- valid configs -------------------------------------------------------------------
+
+TEST(ConfigRead, DesignExampleGivesItsValues) {
+  // The example of DESIGN.md section 3, verbatim.
+  const SimulationConfig c = parse_config(R"({
+      "particles":  {"count": 40000, "radius": 1.25e-4,
+                     "materials": [{"young_modulus": 7.0e9, "poisson_ratio": 0.35}]},
+      "die":        {"diameter": 0.01},
+      "bed":        {"method": "ballistic", "seed": 1},
+      "law":        {"type": "nonlocal"},
+      "compaction": {"steps": 125, "final_relative_density": 1.0},
+      "solver":     {"force_tolerance": 1e-9},
+      "output":     {"every": 1, "vtk": false}
+    })",
+                                          "/base", "design.json");
+  EXPECT_EQ(c.particles.count, 40000);
+  EXPECT_EQ(c.particles.radius, 1.25e-4);
+  ASSERT_EQ(c.particles.materials.size(), 1u);
+  EXPECT_EQ(c.particles.materials[0].material.young_modulus, 7.0e9);
+  EXPECT_EQ(c.particles.materials[0].material.poisson_ratio, 0.35);
+  EXPECT_EQ(c.particles.materials[0].fraction, 1.0);
+  EXPECT_EQ(c.die.diameter, 0.01);
+  EXPECT_EQ(c.bed.method, BedMethod::ballistic);
+  EXPECT_EQ(c.bed.seed, 1u);
+  EXPECT_EQ(c.law.type, LawType::nonlocal);
+  EXPECT_EQ(c.compaction.steps, 125);
+  EXPECT_EQ(c.compaction.final_relative_density, 1.0);
+  EXPECT_EQ(c.solver.force_tolerance, 1e-9);
+  EXPECT_EQ(c.output.every, 1);
+  EXPECT_FALSE(c.output.vtk);
+}
+
+TEST(ConfigRead, AbsentSectionsTakeTheDocumentedDefaults) {
+  const SimulationConfig c = parse_config(config(), "/base", "config.json");
+  EXPECT_EQ(c.law.type, LawType::hertz);
+  EXPECT_EQ(c.law.nonlocal.tolerance, NonlocalOptions{}.tolerance);
+  EXPECT_EQ(c.compaction.steps, CompactionOptions{}.steps);
+  EXPECT_EQ(c.compaction.schedule, Schedule::displacement);
+  EXPECT_EQ(c.solver.max_iterations, EquilibriumOptions{}.max_iterations);
+  EXPECT_EQ(c.bed.seed, BedConfig{}.seed);
+  EXPECT_EQ(c.output.every, 1);
+}
+
+TEST(ConfigRead, IntegerLiteralIsFineForAFloatField) {
+  const SimulationConfig c =
+      parse_config(config(kParticles, R"({"diameter": 1})"), "/base", "config.json");
+  EXPECT_EQ(c.die.diameter, 1.0);
+}
+
+TEST(ConfigRead, LargestSeedIsKeptExactly) {
+  const SimulationConfig c = parse_config(
+      config(kParticles, kDie, R"("bed": {"seed": 18446744073709551615})"), "/base", "c.json");
+  EXPECT_EQ(c.bed.seed, 18446744073709551615u);
+}
+
+TEST(ConfigRead, BedPathIsResolvedAgainstTheBaseDirectory) {
+  const auto with_path = [](const std::string& path) {
+    return parse_config(config(kFileParticles, kDie,
+                               R"("bed": {"method": "file", "path": ")" + path + R"("})"),
+                        "/data/study", "config.json")
+        .bed.path;
+  };
+  EXPECT_EQ(with_path("beds/bed.csv"), std::filesystem::path("/data/study/beds/bed.csv"));
+  EXPECT_EQ(with_path("../bed.dump"), std::filesystem::path("/data/bed.dump"));
+  EXPECT_EQ(with_path("/elsewhere/bed.csv"), std::filesystem::path("/elsewhere/bed.csv"));
+}
+
+TEST(ConfigRead, FileBedNeedsOnlyTheMaterials) {
+  const SimulationConfig c = parse_config(
+      config(kFileParticles, kDie,
+             R"("bed": {"method": "file", "path": "b.csv", "z_lower": 0, "z_upper": 0.005})"),
+      "/base", "config.json");
+  EXPECT_EQ(c.bed.method, BedMethod::file);
+  EXPECT_EQ(c.particles.count, 0);
+  ASSERT_TRUE(c.bed.z_lower.has_value());
+  ASSERT_TRUE(c.bed.z_upper.has_value());
+  EXPECT_EQ(*c.bed.z_lower, 0.0);
+  EXPECT_EQ(*c.bed.z_upper, 0.005);
+}
+
+TEST(ConfigRead, ReadConfigNamesTheFileAndResolvesAgainstIt) {
+  const testing::ScratchDir dir;
+  const auto good = dir.write(
+      "good.json", config(kFileParticles, kDie, R"("bed": {"method": "file", "path": "b.csv"})"));
+  EXPECT_EQ(read_config(good).bed.path, std::filesystem::absolute(dir / "b.csv"));
+
+  const auto bad = dir.write("bad.json", config(kParticles, R"({"diameter": -1})"));
+  try {
+    read_config(bad);
+    FAIL() << "accepted a negative die diameter";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()), bad.string() + ": die.diameter: must be > 0 (m), got -1");
+  }
+}
+
+TEST(ConfigRead, MissingFileIsAnInputErrorNamingIt) {
+  const testing::ScratchDir dir;
+  try {
+    read_config(dir / "absent.json");
+    FAIL() << "no error for a missing file";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("absent.json"), std::string::npos) << error.what();
+  }
+}
+
+// ---- round trip ----------------------------------------------------------------------
+
+void expect_same_config(const SimulationConfig& a, const SimulationConfig& b) {
+  EXPECT_EQ(a.particles.count, b.particles.count);
+  EXPECT_EQ(a.particles.radius, b.particles.radius);
+  ASSERT_EQ(a.particles.materials.size(), b.particles.materials.size());
+  for (std::size_t k = 0; k < a.particles.materials.size(); ++k) {
+    EXPECT_EQ(a.particles.materials[k].material.young_modulus,
+              b.particles.materials[k].material.young_modulus);
+    EXPECT_EQ(a.particles.materials[k].material.poisson_ratio,
+              b.particles.materials[k].material.poisson_ratio);
+    EXPECT_EQ(a.particles.materials[k].fraction, b.particles.materials[k].fraction);
+  }
+  EXPECT_EQ(a.die.diameter, b.die.diameter);
+  EXPECT_EQ(a.bed.method, b.bed.method);
+  EXPECT_EQ(a.bed.seed, b.bed.seed);
+  EXPECT_EQ(a.bed.path, b.bed.path);
+  EXPECT_EQ(a.bed.z_lower, b.bed.z_lower);
+  EXPECT_EQ(a.bed.z_upper, b.bed.z_upper);
+  EXPECT_EQ(a.law.type, b.law.type);
+  const NonlocalOptions& na = a.law.nonlocal;
+  const NonlocalOptions& nb = b.law.nonlocal;
+  EXPECT_EQ(na.tolerance, nb.tolerance);
+  EXPECT_EQ(na.max_iterations, nb.max_iterations);
+  EXPECT_EQ(na.anderson_depth, nb.anderson_depth);
+  EXPECT_EQ(na.relaxation, nb.relaxation);
+  EXPECT_EQ(na.near_gap, nb.near_gap);
+  EXPECT_EQ(na.min_half_angle_sine, nb.min_half_angle_sine);
+  EXPECT_EQ(na.divergence_radii, nb.divergence_radii);
+  EXPECT_EQ(a.compaction.steps, b.compaction.steps);
+  EXPECT_EQ(a.compaction.final_relative_density, b.compaction.final_relative_density);
+  EXPECT_EQ(a.compaction.schedule, b.compaction.schedule);
+  EXPECT_EQ(a.compaction.densities, b.compaction.densities);
+  EXPECT_EQ(a.compaction.max_bisections, b.compaction.max_bisections);
+  const EquilibriumOptions& sa = a.solver;
+  const EquilibriumOptions& sb = b.solver;
+  EXPECT_EQ(sa.force_tolerance, sb.force_tolerance);
+  EXPECT_EQ(sa.absolute_force_floor, sb.absolute_force_floor);
+  EXPECT_EQ(sa.max_iterations, sb.max_iterations);
+  EXPECT_EQ(sa.linear_tolerance, sb.linear_tolerance);
+  EXPECT_EQ(sa.max_linear_iterations, sb.max_linear_iterations);
+  EXPECT_EQ(sa.trust_radius, sb.trust_radius);
+  EXPECT_EQ(sa.neighbour_skin, sb.neighbour_skin);
+  EXPECT_EQ(sa.relaxation_iterations, sb.relaxation_iterations);
+  EXPECT_EQ(sa.relaxation_target, sb.relaxation_target);
+  EXPECT_EQ(sa.threads, sb.threads);
+  EXPECT_EQ(a.output.every, b.output.every);
+  EXPECT_EQ(a.output.vtk, b.output.vtk);
+}
+
+// Every field away from its default, with values whose decimal forms are not short
+// (0.1 + 0.2, 1/3) so that a lossy number format would show.
+const char* const kEveryField = R"({
+  "particles": {"count": 1234, "radius": 1.2345678901234567e-4,
+                "materials": [{"young_modulus": 7.1e9, "poisson_ratio": 0.30000000000000004,
+                               "fraction": 0.3333333333333333},
+                              {"young_modulus": 2.5e9, "poisson_ratio": -0.25,
+                               "fraction": 0.6666666666666667}]},
+  "die": {"diameter": 0.012345},
+  "bed": {"method": "ballistic", "seed": 987654321},
+  "law": {"type": "nonlocal", "tolerance": 3e-13, "max_iterations": 321, "anderson_depth": 3,
+          "relaxation": 0.7, "near_gap": 0.15, "min_half_angle_sine": 0.04,
+          "divergence_radii": 0.9},
+  "compaction": {"steps": 40, "final_relative_density": 0.95, "schedule": "list",
+                 "densities": [0.6, 0.7, 0.8, 0.95], "max_bisections": 3},
+  "solver": {"force_tolerance": 2e-9, "absolute_force_floor": 1e-13, "max_iterations": 77,
+             "linear_tolerance": 0.05, "max_linear_iterations": 999, "trust_radius": 0.1,
+             "neighbour_skin": 0.4, "relaxation_iterations": 1000, "relaxation_target": 1e-5,
+             "threads": 3},
+  "output": {"every": 5, "vtk": true}
+})";
+
+TEST(ConfigRoundTrip, EveryFieldSurvivesExactly) {
+  const SimulationConfig original = parse_config(kEveryField, "/base", "every.json");
+  const std::string json = config_to_json(original);
+  const SimulationConfig again = parse_config(json, "/elsewhere", "resolved.json");
+  expect_same_config(original, again);
+  EXPECT_EQ(config_to_json(again), json);
+  EXPECT_EQ(again.particles.materials[0].material.poisson_ratio, 0.1 + 0.2);
+}
+
+TEST(ConfigRoundTrip, FileBedWithPunchesSurvives) {
+  const SimulationConfig original =
+      parse_config(config(kFileParticles, kDie,
+                          R"("bed": {"method": "file", "path": "beds/b.csv", "z_upper": 0.0075})"),
+                   "/base", "config.json");
+  const std::string json = config_to_json(original);
+  // Resolved against a different directory: the stored path is absolute, so it stays.
+  const SimulationConfig again = parse_config(json, "/elsewhere", "resolved.json");
+  expect_same_config(original, again);
+  EXPECT_EQ(again.bed.path, std::filesystem::path("/base/beds/b.csv"));
+  EXPECT_FALSE(again.bed.z_lower.has_value());
+}
+
+TEST(ConfigRoundTrip, ResolvedConfigListsEveryDefault) {
+  const std::string json = config_to_json(parse_config(config(), "/base", "config.json"));
+  for (const char* key : {"\"count\"", "\"radius\"", "\"fraction\"", "\"diameter\"", "\"seed\"",
+                          "\"type\"", "\"tolerance\"", "\"anderson_depth\"", "\"divergence_radii\"",
+                          "\"steps\"", "\"schedule\"", "\"max_bisections\"", "\"force_tolerance\"",
+                          "\"neighbour_skin\"", "\"threads\"", "\"every\"", "\"vtk\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing from\n" << json;
+  }
+  EXPECT_EQ(json.find("\"densities\""), std::string::npos) << "densities only with 'list'";
+  EXPECT_EQ(json.find("\"path\""), std::string::npos) << "path only with a file bed";
+}
+
+}  // namespace
+}  // namespace gcm::io

@@ -1,0 +1,318 @@
+#include "gcm/io/packing_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "gcm/core/error.hpp"
+#include "scratch_dir.hpp"
+
+namespace gcm::io {
+namespace {
+
+const std::vector<Material> kTwoMaterials = {{.young_modulus = 7e9, .poisson_ratio = 0.35},
+                                             {.young_modulus = 3e9, .poisson_ratio = 0.45}};
+
+/// The message of the InputError that reading `contents` as FILE_NAME throws, or "".
+std::string read_error(const std::string& file_name, const std::string& contents) {
+  const testing::ScratchDir dir;
+  const auto file = dir.write(file_name, contents);
+  try {
+    read_packing(file, kTwoMaterials);
+  } catch (const InputError& error) {
+    // Report relative to the scratch directory, so that expectations read "bed.csv:3: ...".
+    std::string message = error.what();
+    const std::string prefix = dir.path().string() + "/";
+    if (message.starts_with(prefix)) message.erase(0, prefix.size());
+    return message;
+  }
+  return "";
+}
+
+// ---- malformed files -----------------------------------------------------------------
+
+struct MalformedPacking {
+  const char* name;
+  const char* file_name;
+  std::string contents;
+  const char* message;  // expected substring, file name relative
+};
+
+void PrintTo(const MalformedPacking& packing, std::ostream* out) {
+  *out << packing.name;
+}
+
+class PackingMalformed : public ::testing::TestWithParam<MalformedPacking> {};
+
+TEST_P(PackingMalformed, IsAnInputErrorNamingTheLine) {
+  const MalformedPacking& packing = GetParam();
+  const std::string message = read_error(packing.file_name, packing.contents);
+  ASSERT_FALSE(message.empty()) << "accepted:\n" << packing.contents;
+  EXPECT_NE(message.find(packing.message), std::string::npos)
+      << "message: " << message << "\nexpected to contain: " << packing.message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
+}
+
+const char* const kDumpHead =
+    "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff ff ff\n"
+    "-0.005 0.005\n-0.005 0.005\n0 0.01\n";
+
+const MalformedPacking kMalformed[] = {
+    {"empty_file", "bed.csv", "", "bed.csv: empty file"},
+    {"blank_lines_only", "bed.csv", "\n  \n\n", "bed.csv: empty file"},
+    {"header_only", "bed.csv", "x,y,z,r\n", "bed.csv: no particles (only a header)"},
+    {"missing_column", "bed.csv", "x,y,z\n0,0,0\n", "bed.csv:1: missing column 'r'"},
+    {"unknown_column", "bed.csv", "x,y,z,r,colour\n0,0,0,1,red\n",
+     "bed.csv:1: unknown column 'colour'"},
+    {"repeated_column", "bed.csv", "x,y,z,r,x\n0,0,0,1,0\n", "bed.csv:1: repeated column 'x'"},
+    {"text_in_a_number", "bed.csv", "x,y,z,r\n0,0,1e-3,1e-4\n0,0,2e-3,abc\n",
+     "bed.csv:3: column 'r': not a number 'abc'"},
+    {"number_with_trailing_text", "bed.csv", "x,y,z,r\n0,0,1e-3,1e-4m\n",
+     "bed.csv:2: column 'r': not a number '1e-4m'"},
+    {"empty_field", "bed.csv", "x,y,z,r\n0,,1e-3,1e-4\n", "bed.csv:2: column 'y': not a number ''"},
+    {"too_few_fields", "bed.csv", "x,y,z,r\n0,0,1e-3,1e-4\n0,0,1e-3\n",
+     "bed.csv:3: expected 4 fields (as in the header), got 3"},
+    {"nan", "bed.csv", "x,y,z,r\nnan,0,1e-3,1e-4\n", "bed.csv:2: column 'x': not finite 'nan'"},
+    {"infinity", "bed.csv", "x,y,z,r\n0,inf,1e-3,1e-4\n",
+     "bed.csv:2: column 'y': not finite 'inf'"},
+    {"overflow", "bed.csv", "x,y,z,r\n0,0,1e999,1e-4\n",
+     "bed.csv:2: column 'z': out of the range of a double '1e999'"},
+    {"negative_radius", "bed.csv", "x,y,z,r\n0,0,1e-3,-1e-4\n",
+     "bed.csv:2: column 'r': radius must be > 0, got -0.0001"},
+    {"zero_radius", "bed.csv", "x,y,z,r\n0,0,1e-3,0\n",
+     "bed.csv:2: column 'r': radius must be > 0"},
+    {"material_out_of_range", "bed.csv", "x,y,z,r,material\n0,0,1e-3,1e-4,0\n0,0,2e-3,1e-4,2\n",
+     "bed.csv:3: column 'material': index 2 out of range (particles.materials has 2 entries"},
+    {"material_negative", "bed.csv", "material,x,y,z,r\n-1,0,0,1e-3,1e-4\n",
+     "bed.csv:2: column 'material': index -1 out of range"},
+    {"material_not_an_integer", "bed.csv", "x,y,z,r,material\n0,0,1e-3,1e-4,1.5\n",
+     "bed.csv:2: column 'material': not an integer '1.5'"},
+    {"nul_byte", "bed.csv", std::string("x,y,z,r\n0,0,1e-3,1e-4\n0,0,2e-3,1") + '\0' + "e-4\n",
+     "bed.csv:3: NUL byte"},
+    {"dump_missing_radius", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z\n1 1 0 0 1e-3\n2 1 0 0 2e-3\n",
+     "bed.dump:9: ITEM: ATOMS has no column 'radius'"},
+    {"dump_type_zero", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z radius\n1 1 0 0 1e-3 1e-4\n"
+                              "2 0 0 0 2e-3 1e-4\n",
+     "bed.dump:11: column 'type': atom type 0 out of range (types 1 to 2"},
+    {"dump_type_too_large", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z radius\n1 3 0 0 1e-3 1e-4\n"
+                              "2 1 0 0 2e-3 1e-4\n",
+     "bed.dump:10: column 'type': atom type 3 out of range"},
+    {"dump_fewer_atoms_than_announced", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z radius\n1 1 0 0 1e-3 1e-4\n",
+     "found 1 atom lines, but ITEM: NUMBER OF ATOMS on line 3 says 2"},
+    {"dump_more_atoms_than_announced", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z radius\n1 1 0 0 1e-3 1e-4\n"
+                              "2 1 0 0 2e-3 1e-4\n3 1 0 0 3e-3 1e-4\n",
+     "bed.dump:12: more atom lines than ITEM: NUMBER OF ATOMS says (2, line 3)"},
+    {"dump_duplicate_id", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z radius\n7 1 0 0 1e-3 1e-4\n"
+                              "7 1 0 0 2e-3 1e-4\n",
+     "bed.dump:11: atom id 7 repeated (first on line 10)"},
+    {"dump_text_in_a_number", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z radius\n1 1 0 0 1e-3 1e-4\n"
+                              "2 1 0 zz 2e-3 1e-4\n",
+     "bed.dump:11: column 'y': not a number 'zz'"},
+    {"dump_wrong_field_count", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id type x y z radius\n1 1 0 0 1e-3\n2 1 0 0 2e-3 1e-4\n",
+     "bed.dump:10: expected 6 fields (as in ITEM: ATOMS on line 9), got 5"},
+    {"dump_unknown_section", "bed.dump", "ITEM: TIMESTEP\n0\nITEM: VELOCITIES\n",
+     "bed.dump:3: unknown section 'ITEM: VELOCITIES'"},
+    {"dump_without_atoms", "bed.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n",
+     "bed.dump:1: file ends inside this snapshot"},
+    {"dump_truncated_header", "bed.dump", "ITEM: TIMESTEP\n", "bed.dump:1: file ends after"},
+};
+
+INSTANTIATE_TEST_SUITE_P(PackingTable, PackingMalformed, ::testing::ValuesIn(kMalformed),
+                         [](const auto& test) { return std::string(test.param.name); });
+
+// ---- valid files ---------------------------------------------------------------------
+
+TEST(PackingCsv, ColumnsInAnyOrderWithMaterialsCommentsAndCrlf) {
+  const testing::ScratchDir dir;
+  const auto file = dir.write("bed.txt",
+                              "# exported by hand\r\n"
+                              "r, material, z, x, y\r\n"
+                              "1.25e-4, 1, 1.25e-4, 0.001, -0.002\r\n"
+                              "\r\n"
+                              "+2.5e-4, 0, 5e-4, 0, 0\r\n");
+  const PackingFile read = read_packing_file(file, kTwoMaterials);
+  const Packing& packing = read.packing;
+  ASSERT_EQ(packing.size(), 2);
+  EXPECT_EQ(packing.positions(0, 0), 0.001);
+  EXPECT_EQ(packing.positions(1, 0), -0.002);
+  EXPECT_EQ(packing.positions(2, 0), 1.25e-4);
+  EXPECT_EQ(packing.radii[0], 1.25e-4);
+  EXPECT_EQ(packing.radii[1], 2.5e-4);
+  EXPECT_EQ(packing.material, (std::vector<int>{1, 0}));
+  EXPECT_EQ(read.lines, (std::vector<int>{3, 5}));
+  ASSERT_EQ(packing.materials.size(), 2u);
+  EXPECT_EQ(packing.materials[1].poisson_ratio, 0.45);
+  EXPECT_EQ(packing.validate(), "");
+}
+
+TEST(PackingCsv, WithoutMaterialColumnEveryParticleIsMaterialZero) {
+  const testing::ScratchDir dir;
+  const auto file = dir.write("bed.csv", "x,y,z,r\n0,0,1e-3,1e-4\n0,0,3e-3,1e-4\n");
+  EXPECT_EQ(read_packing(file, kTwoMaterials).material, (std::vector<int>{0, 0}));
+}
+
+TEST(PackingCsv, WrittenPackingReadsBackBitForBit) {
+  const testing::ScratchDir dir;
+  Packing packing;
+  packing.materials = kTwoMaterials;
+  packing.positions.resize(3, 3);
+  packing.positions << 0.1 + 0.2, -1.0 / 3.0, 2e-310,  // a subnormal survives too
+      1e-4, 0.0, -0.0,                                 //
+      5e-3, 7.123456789012345e-3, 1.0;
+  packing.radii.resize(3);
+  packing.radii << 1.0 / 7.0 * 1e-3, 1.25e-4, 3.3e-5;
+  packing.material = {0, 1, 1};
+  const auto file = dir / "out.csv";
+  write_packing_csv(file, packing);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.csv.tmp"));
+  const Packing again = read_packing(file, kTwoMaterials);
+  ASSERT_EQ(again.size(), 3);
+  for (int k = 0; k < 3; ++k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(again.positions(axis, k), packing.positions(axis, k)) << k << "," << axis;
+    }
+    EXPECT_EQ(again.radii[k], packing.radii[k]);
+  }
+  EXPECT_EQ(again.material, packing.material);
+}
+
+TEST(PackingDump, LammpsDumpIsRecognisedByContentAndSortedById) {
+  const testing::ScratchDir dir;
+  // Named .csv on purpose: the content decides. Extra columns (vx) are ignored, ids are
+  // shuffled, the second snapshot is the one read.
+  const auto file = dir.write("settled.csv",
+                              "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n"
+                              "ITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n0 1\n"
+                              "ITEM: ATOMS id type x y z radius\n1 1 0 0 0.5 0.1\n"
+                              "ITEM: TIMESTEP\n5000\nITEM: NUMBER OF ATOMS\n3\n"
+                              "ITEM: BOX BOUNDS xy xz yz ff ff ff\n-1 1 0\n-1 1 0\n0 1 0\n"
+                              "ITEM: ATOMS id type vx xu y z radius\n"
+                              "30 2 9.0 3e-3 0 1e-3 1.5e-4\n"
+                              "10 1 9.0 1e-3 0 1e-3 1.25e-4\n"
+                              "20 1 9.0 2e-3 0 1e-3 1.25e-4\n");
+  const PackingFile read = read_packing_file(file, kTwoMaterials);
+  const Packing& packing = read.packing;
+  ASSERT_EQ(packing.size(), 3);
+  EXPECT_EQ(packing.positions(0, 0), 1e-3);
+  EXPECT_EQ(packing.positions(0, 1), 2e-3);
+  EXPECT_EQ(packing.positions(0, 2), 3e-3);
+  EXPECT_EQ(packing.positions(2, 2), 1e-3);
+  EXPECT_EQ(packing.radii[2], 1.5e-4);
+  EXPECT_EQ(packing.material, (std::vector<int>{0, 0, 1}));
+  EXPECT_EQ(read.lines, (std::vector<int>{21, 22, 20}));
+}
+
+TEST(PackingRead, MissingFileIsAnInputError) {
+  const testing::ScratchDir dir;
+  EXPECT_THROW(read_packing(dir / "absent.csv", kTwoMaterials), InputError);
+}
+
+// ---- admissibility in the die ----------------------------------------------------------
+
+/// Reads a CSV and checks it in a die of radius 1 mm, tolerance 1 % of a radius.
+std::string check_error(const std::string& contents) {
+  const testing::ScratchDir dir;
+  const auto file = dir.write("bed.csv", contents);
+  const PackingFile read = read_packing_file(file, kTwoMaterials);
+  try {
+    check_packing_in_die(read.packing, 1e-3, 0.01, "bed.csv", read.lines);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(PackingCheck, TouchingAndSlightlyOverlappingSpheresPass) {
+  // Centres 2R apart (touching) and 2R - 0.5 % R apart (within the 1 % tolerance).
+  EXPECT_EQ(check_error("x,y,z,r\n0,0,1e-4,1e-4\n0,0,3e-4,1e-4\n0,0,4.995e-4,1e-4\n"), "");
+}
+
+TEST(PackingCheck, OverlapBeyondToleranceNamesBothLines) {
+  const std::string message =
+      check_error("x,y,z,r\n0,0,1e-4,1e-4\n5e-4,0,1e-4,1e-4\n0,0,2.5e-4,1e-4\n");
+  EXPECT_NE(message.find("bed.csv:4: particle overlaps line 2 by 0.5 radii"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("1 overlapping pair(s) in all"), std::string::npos) << message;
+}
+
+TEST(PackingCheck, OverlapOfUnequalSpheresIsMeasuredInTheSmallerRadius) {
+  // R = 1e-4 and 2e-5 with centres 1.15e-4 apart: overlap 5e-6 = 0.25 of the smaller.
+  const std::string message = check_error("x,y,z,r\n0,0,2e-4,1e-4\n0,0,3.15e-4,2e-5\n");
+  EXPECT_NE(message.find("bed.csv:3: particle overlaps line 2 by 0.25 radii"), std::string::npos)
+      << message;
+}
+
+TEST(PackingCheck, ParticleEscapingTheDieNamesItsLine) {
+  const std::string message =
+      check_error("x,y,z,r\n0,0,1e-4,1e-4\n9.5e-4,0,1e-4,1e-4\n0,9.2e-4,5e-4,1e-4\n");
+  EXPECT_NE(message.find("bed.csv:3: particle outside the die"), std::string::npos) << message;
+  EXPECT_NE(message.find("2 particle(s) outside in all"), std::string::npos) << message;
+}
+
+TEST(PackingCheck, WithoutLinesParticlesAreNamedByIndex) {
+  Packing packing;
+  packing.materials = kTwoMaterials;
+  packing.positions = Eigen::Matrix3Xd::Zero(3, 2);  // two spheres at the same place
+  packing.radii = Eigen::VectorXd::Constant(2, 1e-4);
+  packing.material = {0, 0};
+  try {
+    check_packing_in_die(packing, 1e-3, 0.01, "generated");
+    FAIL() << "coincident spheres accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("generated: particle 1: particle overlaps particle 0"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+TEST(PackingCheck, ManyParticlesOnALatticePassAndOneIntruderIsFound) {
+  // 20 x 20 x 20 touching spheres (a cell grid that misses neighbours would pass an
+  // intruder; an O(N^2) check would still pass, so the intruder's line is checked).
+  constexpr int kSide = 20;
+  constexpr double kR = 1e-5;
+  std::string csv = "x,y,z,r\n";
+  for (int i = 0; i < kSide; ++i) {
+    for (int j = 0; j < kSide; ++j) {
+      for (int k = 0; k < kSide; ++k) {
+        csv += std::to_string((2 * i - kSide) * kR) + "," + std::to_string((2 * j - kSide) * kR) +
+               "," + std::to_string((2 * k + 1) * kR) + "," + std::to_string(kR) + "\n";
+      }
+    }
+  }
+  EXPECT_EQ(check_error(csv), "");
+  csv +=
+      std::to_string(1.0 * kR) + ",0," + std::to_string(2.0 * kR) + "," + std::to_string(kR) + "\n";
+  const std::string message = check_error(csv);
+  EXPECT_NE(message.find("bed.csv:8002: particle overlaps"), std::string::npos) << message;
+}
+
+TEST(PackingCheck, ParticlesBeyondThePunchesAreRejected) {
+  Packing packing;
+  packing.materials = kTwoMaterials;
+  packing.positions = Eigen::Matrix3Xd::Zero(3, 2);
+  packing.positions(2, 0) = 1e-4;
+  packing.positions(2, 1) = 9.5e-4;
+  packing.radii = Eigen::VectorXd::Constant(2, 1e-4);
+  packing.material = {0, 0};
+  EXPECT_NO_THROW(check_packing_between_punches(packing, 0.0, 1.05e-3, 0.01, "bed.csv"));
+  const std::vector<int> lines = {2, 3};
+  try {
+    check_packing_between_punches(packing, 0.0, 1e-3, 0.01, "bed.csv", lines);
+    FAIL() << "a particle above the upper punch was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("bed.csv:3: particle outside the punches"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace gcm::io

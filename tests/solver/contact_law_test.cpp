@@ -1,0 +1,234 @@
+// Contact laws: PHYSICS.md V4 (one sphere between the punches), V6 (a sphere in a
+// cube of rigid planes), and contract tests over every registered law: stiffness by
+// central finite differences (V8), action = reaction, zero force without overlap.
+#include "gcm/solver/contact_law.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "fixtures.hpp"
+#include "gcm/core/error.hpp"
+#include "gcm/solver/equilibrium.hpp"
+#include "gcm/solver/hertz.hpp"
+#include "gcm/solver/mechanics.hpp"
+
+namespace gcm::solver {
+namespace {
+
+using test::kRadius;
+using test::kYoungModulus;
+
+// One sphere at the origin between punches that each overlap it by x.
+EquilibriumState sphere_between_punches(const ContactLaw& law, double x, const Packing& packing) {
+  const Die die{.radius = 10 * kRadius, .z_lower = -(kRadius - x), .z_upper = kRadius - x};
+  return EquilibriumState(packing, die, law, EquilibriumOptions{});
+}
+
+double punch_force(const ContactLaw& law, double nu, double x_over_r, bool* converged = nullptr) {
+  const Packing packing = test::packing_of(Eigen::Matrix3Xd::Zero(3, 1), nu);
+  EquilibriumState state = sphere_between_punches(law, x_over_r * kRadius, packing);
+  const NonlocalSummary summary = evaluate_state(state, law);
+  if (converged != nullptr) *converged = summary.converged;
+  EXPECT_NEAR(state.mechanics.lower_punch_force, state.mechanics.upper_punch_force,
+              1e-12 * state.mechanics.lower_punch_force);
+  return state.mechanics.lower_punch_force;
+}
+
+struct V4Row {
+  const char* law;
+  double nu;
+  double expected[6];  // P / (E R^2) at x/R = 0.01, 0.05, 0.1, 0.2, 0.3, 0.4
+};
+
+class SphereBetweenPunches : public ::testing::TestWithParam<V4Row> {};
+
+TEST_P(SphereBetweenPunches, ForceMatchesExactFixedPointV4) {
+  const V4Row row = GetParam();
+  const auto law = make_contact_law(row.law);
+  const double ratios[] = {0.01, 0.05, 0.1, 0.2, 0.3, 0.4};
+  for (int k = 0; k < 6; ++k) {
+    const double p = punch_force(*law, row.nu, ratios[k]) / (kYoungModulus * kRadius * kRadius);
+    // The table has 7 significant digits; the fixed point is solved to 1e-12.
+    EXPECT_NEAR(p, row.expected[k], 5e-7 * row.expected[k]) << row.law << " x/R " << ratios[k];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PhysicsV4, SphereBetweenPunches,
+    ::testing::Values(
+        V4Row{"hertz",
+              0.35,
+              {1.519468e-3, 1.698817e-2, 4.804980e-2, 1.359054e-1, 2.496741e-1, 3.843984e-1}},
+        V4Row{"nonlocal",
+              0.35,
+              {1.611096e-3, 1.950229e-2, 5.891488e-2, 1.850931e-1, 3.732443e-1, 6.289285e-1}},
+        V4Row{"nonlocal",
+              0.45,
+              {1.781297e-3, 2.172003e-2, 6.605943e-2, 2.101411e-1, 4.293962e-1, 7.347658e-1}}));
+
+// The exact inverse 2x = 2[(P/n_H)^(2/3) - c P], c = (1+nu)(3-2nu)/(4 pi E R), holds at
+// every load below the limit; beyond x/R = 1.0510 (nu 0.35) and 0.9027 (0.45) there is
+// no solution and the law must say so.
+TEST(NonlocalLaw, ExactInverseAndNonExistenceV4) {
+  const auto law = make_contact_law("nonlocal");
+  for (const auto& [nu, limit] : {std::pair{0.35, 1.0510}, std::pair{0.45, 0.9027}}) {
+    const double n = hertz_wall_coefficient(test::material(nu), kRadius);
+    const double c = (1 + nu) * (3 - 2 * nu) / (4 * std::numbers::pi * kYoungModulus * kRadius);
+    for (double ratio : {0.02, 0.25, 0.6, 0.97 * limit}) {
+      bool converged = false;
+      const double p = punch_force(*law, nu, ratio, &converged);
+      ASSERT_TRUE(converged) << nu << " " << ratio;
+      EXPECT_NEAR(std::pow(p / n, 2.0 / 3.0) - c * p, ratio * kRadius, 1e-9 * kRadius)
+          << nu << " " << ratio;
+    }
+    bool converged = true;
+    punch_force(*law, nu, 1.01 * limit, &converged);
+    EXPECT_FALSE(converged) << "nu " << nu << ": a solution reported beyond the limit";
+  }
+}
+
+// V6: a sphere pressed by six rigid planes with equal overlap g, a hand-made network.
+double cube_force(const ContactLaw& law, double nu, double g_over_r, bool* converged) {
+  const Packing packing = test::packing_of(Eigen::Matrix3Xd::Zero(3, 1), nu);
+  ContactNetwork network(packing, 0.0, kRadius);
+  const Eigen::Vector3d normals[] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+                                     Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(),
+                                     Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+  network.first.assign(6, 0);
+  network.second.assign(6, kLowerPunch);  // any wall id: a rigid flat plane
+  network.set_topology();
+  network.normal.assign(std::begin(normals), std::end(normals));
+  network.distance.assign(6, 0.0);
+  network.gap.assign(6, g_over_r * kRadius);
+  std::vector<double> nonlocal(6, 0.0);
+  const NonlocalSummary summary = law.solve_nonlocal(network, nonlocal);
+  *converged = summary.converged;
+  if (summary.converged) {
+    for (double value : nonlocal) EXPECT_NEAR(value, nonlocal[0], 1e-12 * kRadius);
+  }
+  return hertz_force(network.hertz[0], network.gap[0] + nonlocal[0]);
+}
+
+TEST(NonlocalLaw, SphereInACubeV6) {
+  const double ratios[] = {0.01, 0.05, 0.1, 0.2};
+  const double hertz[] = {0.1661918, 1.858081, 5.255447, 14.86465};
+  const double nonlocal[] = {0.1868438, 2.494047, 8.370706, 34.24065};
+  const auto hertz_law = make_contact_law("hertz");
+  const auto nonlocal_law = make_contact_law("nonlocal");
+  for (int k = 0; k < 4; ++k) {
+    bool converged = false;
+    EXPECT_NEAR(cube_force(*hertz_law, 0.35, ratios[k], &converged), hertz[k], 5e-7 * hertz[k]);
+    EXPECT_NEAR(cube_force(*nonlocal_law, 0.35, ratios[k], &converged), nonlocal[k],
+                5e-7 * nonlocal[k]);
+    EXPECT_TRUE(converged);
+  }
+  bool converged = true;
+  cube_force(*nonlocal_law, 0.45, 0.2, &converged);  // limit 0.1807
+  EXPECT_FALSE(converged);
+  cube_force(*nonlocal_law, 0.45, 0.17, &converged);
+  EXPECT_TRUE(converged);
+}
+
+TEST(ContactLawRegistry, UnknownNameIsAnInputError) {
+  EXPECT_THROW(make_contact_law("hooke"), InputError);
+  EXPECT_EQ(make_contact_law("nonlocal")->name(), "nonlocal");
+}
+
+// A few overlapping spheres touching the punches and the die wall, nu 0.35.
+struct SmallCluster {
+  Packing packing;
+  Die die;
+};
+
+SmallCluster small_cluster() {
+  Eigen::Matrix3Xd x(3, 5);
+  const double r = kRadius;
+  x.col(0) << 0.0, 0.0, 0.97 * r;
+  x.col(1) << 1.93 * r, 0.2 * r, 0.98 * r;
+  x.col(2) << 0.9 * r, 1.6 * r, 1.1 * r;
+  x.col(3) << 0.95 * r, 0.55 * r, 2.55 * r;
+  x.col(4) << 3.0 * r, 0.3 * r, 2.4 * r;  // touches the die wall
+  SmallCluster cluster{test::packing_of(x, 0.35), {}};
+  cluster.die = Die{.radius = 3.0 * r + 0.3 * r + 0.98 * r, .z_lower = 0.0, .z_upper = 3.5 * r};
+  return cluster;
+}
+
+class LawContract : public ::testing::TestWithParam<ContactLawEntry> {};
+
+// V8: K = dF/dx at frozen gNL equals central differences of the net forces. Step
+// 1e-6 R: truncation error ~ h^2 F''' and round-off ~ eps F / h both near 1e-9 of K.
+TEST_P(LawContract, StiffnessMatchesFiniteDifferencesV8) {
+  const auto law = GetParam().make(NonlocalOptions{});
+  const SmallCluster cluster = small_cluster();
+  EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
+  ASSERT_TRUE(evaluate_state(state, *law).converged);
+  int walls = 0;
+  for (int c = 0; c < state.network.size(); ++c) {
+    if (state.mechanics.force[c] > 0 && is_wall(state.network.second[c])) ++walls;
+  }
+  ASSERT_GE(walls, 3) << "the cluster must touch both punches and the die wall";
+  const Eigen::MatrixXd stiffness =
+      Eigen::MatrixXd(stiffness_matrix(state.network, state.mechanics));
+  const std::vector<double> frozen = state.nonlocal;
+  const double h = 1e-6 * kRadius;
+  const Eigen::Matrix3Xd x0 = state.positions;
+  const int n = static_cast<int>(x0.size());
+  double worst = 0.0;
+  const double scale = stiffness.cwiseAbs().maxCoeff();
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd plus, minus;
+    for (double sign : {1.0, -1.0}) {
+      Eigen::Matrix3Xd x = x0;
+      x.data()[k] += sign * h;
+      state.network.update(x, state.die);
+      Mechanics mechanics;
+      evaluate_mechanics(state.network, frozen, false, mechanics);
+      (sign > 0 ? plus : minus) = Eigen::Map<const Eigen::VectorXd>(mechanics.net_force.data(), n);
+    }
+    const Eigen::VectorXd column = (plus - minus) / (2 * h);
+    worst = std::max(worst, (column - stiffness.col(k)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst / scale, 1e-6) << "largest stiffness entry " << scale << " N/m";
+  EXPECT_LT((stiffness - stiffness.transpose()).cwiseAbs().maxCoeff(), 1e-12 * scale);
+}
+
+// Action = reaction: forces on particles plus forces on the walls sum to zero.
+TEST_P(LawContract, ActionEqualsReaction) {
+  const auto law = GetParam().make(NonlocalOptions{});
+  const SmallCluster cluster = small_cluster();
+  EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
+  ASSERT_TRUE(evaluate_state(state, *law).converged);
+  Eigen::Vector3d total = state.mechanics.net_force.rowwise().sum();
+  double largest = 0.0;
+  for (int c = 0; c < state.network.size(); ++c) {
+    largest = std::max(largest, state.mechanics.force[c]);
+    if (is_wall(state.network.second[c]))
+      total -= state.mechanics.force[c] * state.network.normal[c];
+  }
+  ASSERT_GT(largest, 0.0);
+  EXPECT_LT(total.norm(), 1e-13 * largest);
+}
+
+// Spheres apart from each other and from every wall carry no force.
+TEST_P(LawContract, NoForceWithoutOverlap) {
+  const auto law = GetParam().make(NonlocalOptions{});
+  Eigen::Matrix3Xd x(3, 3);
+  x.col(0) << 0, 0, 2 * kRadius;
+  x.col(1) << 2.05 * kRadius, 0, 2 * kRadius;
+  x.col(2) << 0, 2.01 * kRadius, 2 * kRadius;
+  const Packing packing = test::packing_of(x, 0.45);
+  const Die die{.radius = 6 * kRadius, .z_lower = 0.5 * kRadius, .z_upper = 3.5 * kRadius};
+  EquilibriumState state(packing, die, *law, EquilibriumOptions{});
+  ASSERT_TRUE(evaluate_state(state, *law).converged);
+  EXPECT_EQ(state.mechanics.active_contacts, 0);
+  EXPECT_EQ(state.mechanics.max_net_force(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryLaw, LawContract,
+                         ::testing::ValuesIn(contact_laws().begin(), contact_laws().end()),
+                         [](const auto& row) { return std::string(row.param.name); });
+
+}  // namespace
+}  // namespace gcm::solver

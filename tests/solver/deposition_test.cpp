@@ -1,0 +1,645 @@
+// Ballistic deposition (PHYSICS.md section 5): hand-made geometries with analytic
+// answers, then whole beds checked for overlaps, stability, density and determinism.
+#include "gcm/solver/deposition.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "gcm/core/die.hpp"
+#include "gcm/core/error.hpp"
+
+namespace gcm::solver {
+namespace {
+
+constexpr double kR = 1.25e-4;          // reference radius, m
+constexpr double kContactTol = 1e-9;    // overlaps allowed, in radii (the requirement)
+constexpr double kPositionTol = 1e-12;  // hand cases: closed-form positions, in radii
+constexpr double kPi = std::numbers::pi;
+
+Eigen::Matrix3Xd centres(std::initializer_list<Eigen::Vector3d> list) {
+  Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(list.size()));
+  Eigen::Index k = 0;
+  for (const auto& v : list) m.col(k++) = v;
+  return m;
+}
+
+bool has_support(const DropResult& result, int id) {
+  return std::find(result.supports.begin(), result.supports.end(), id) != result.supports.end();
+}
+
+// ----------------------------------------------------------------------------------
+// Independent measurements on a bed.
+
+// Largest pair overlap R_i + R_j - |x_i - x_j| by brute force (no grid), m. Plain
+// loops over the raw columns: this is O(N^2) and must stay fast in Debug builds.
+double max_pair_overlap(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii) {
+  double worst = -std::numeric_limits<double>::infinity();
+  const double* p = x.data();
+  const double* r = radii.data();
+  const Eigen::Index n = x.cols();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      const double dx = p[3 * i] - p[3 * j];
+      const double dy = p[3 * i + 1] - p[3 * j + 1];
+      const double dz = p[3 * i + 2] - p[3 * j + 2];
+      const double reach = r[i] + r[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < reach * reach) worst = std::max(worst, reach - std::sqrt(d2));
+    }
+  }
+  return worst;
+}
+
+// Volume of the sphere of radius r (centre at height 0) below height h, m^3.
+double cap_below(double h, double r) {
+  if (h <= -r) return 0.0;
+  if (h >= r) return 4.0 / 3.0 * kPi * r * r * r;
+  const double a = h + r;
+  return kPi * a * a * (3.0 * r - a) / 3.0;
+}
+
+// Area of the intersection of discs of radii a and b with centres d apart.
+double lens_area(double a, double b, double d) {
+  if (d >= a + b) return 0.0;
+  if (d <= std::abs(a - b)) return kPi * std::min(a, b) * std::min(a, b);
+  const double ca = std::clamp((d * d + a * a - b * b) / (2.0 * d * a), -1.0, 1.0);
+  const double cb = std::clamp((d * d + b * b - a * a) / (2.0 * d * b), -1.0, 1.0);
+  const double k = (-d + a + b) * (d + a - b) * (d - a + b) * (d + a + b);
+  return a * a * std::acos(ca) + b * b * std::acos(cb) - 0.5 * std::sqrt(std::max(0.0, k));
+}
+
+// The coaxial cylinder r <= radius, z0 <= z <= z1.
+struct Region {
+  double radius = 0.0;
+  double z0 = 0.0;
+  double z1 = 0.0;
+  double volume() const { return kPi * radius * radius * (z1 - z0); }
+};
+
+// Exact volume of sphere (x, r) inside the region: caps in z when the sphere lies
+// radially inside, otherwise the lens area of each horizontal slice integrated by
+// composite Simpson (the integrand is C1, so 400 slices give ~1e-6 relative).
+double volume_inside(const Eigen::Vector3d& x, double r, const Region& region) {
+  const double rho = std::hypot(x.x(), x.y());
+  if (rho - r >= region.radius) return 0.0;
+  if (rho + r <= region.radius)
+    return cap_below(region.z1 - x.z(), r) - cap_below(region.z0 - x.z(), r);
+  const double lo = std::max(region.z0, x.z() - r);
+  const double hi = std::min(region.z1, x.z() + r);
+  if (hi <= lo) return 0.0;
+  constexpr int kSlices = 400;
+  const double h = (hi - lo) / kSlices;
+  double sum = 0.0;
+  for (int k = 0; k <= kSlices; ++k) {
+    const double z = lo + k * h;
+    const double a = std::sqrt(std::max(0.0, r * r - (z - x.z()) * (z - x.z())));
+    const double weight = (k == 0 || k == kSlices) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+    sum += weight * lens_area(a, region.radius, rho);
+  }
+  return sum * h / 3.0;
+}
+
+// Solid fraction of the region: the exact volume of the (non-overlapping) spheres
+// inside it over its volume. No estimator bias from spheres cut by the boundary.
+double solid_fraction(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii,
+                      const Region& region) {
+  double solid = 0.0;
+  for (Eigen::Index i = 0; i < x.cols(); ++i) solid += volume_inside(x.col(i), radii[i], region);
+  return solid / region.volume();
+}
+
+// The free surface of a ballistic bed is rough over a few diameters, so its highest
+// sphere says little about where the dense bed ends. Surface height: the median,
+// over square columns of side 2R inside `radius`, of the highest sphere surface whose
+// centre lies in the column.
+double surface_height(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii, double radius,
+                      double r_ref) {
+  const double edge = 2.0 * r_ref;
+  const int side = static_cast<int>(std::ceil(2.0 * radius / edge));
+  std::vector<double> top(static_cast<std::size_t>(side * side), -1.0);
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    if (std::hypot(x(0, i), x(1, i)) > radius) continue;
+    const int ix = std::clamp(static_cast<int>((x(0, i) + radius) / edge), 0, side - 1);
+    const int iy = std::clamp(static_cast<int>((x(1, i) + radius) / edge), 0, side - 1);
+    double& t = top[static_cast<std::size_t>(iy * side + ix)];
+    t = std::max(t, x(2, i) + radii[i]);
+  }
+  std::vector<double> filled;
+  for (double t : top) {
+    if (t > 0.0) filled.push_back(t);
+  }
+  std::nth_element(filled.begin(), filled.begin() + filled.size() / 2, filled.end());
+  return filled[filled.size() / 2];
+}
+
+// Bulk region (PHYSICS.md section 4, Gap = 4R): points at least 4R from the die wall,
+// the lower punch and the free surface.
+Region bulk_region(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii, double die_radius,
+                   double r_ref) {
+  const double gap = 4.0 * r_ref;
+  Region region{.radius = die_radius - gap, .z0 = gap, .z1 = 0.0};
+  region.z1 = surface_height(x, radii, region.radius, r_ref) - gap;
+  return region;
+}
+
+std::uint64_t fnv1a(const Eigen::Matrix3Xd& x) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    std::uint64_t bits = 0;
+    const double v = x.data()[k];
+    std::memcpy(&bits, &v, sizeof bits);
+    h = (h ^ bits) * 1099511628211ull;
+  }
+  return h;
+}
+
+struct Bed {
+  Eigen::VectorXd radii;
+  Eigen::Matrix3Xd positions;
+  DepositionSummary summary;
+};
+
+Bed deposit(int count, double die_radius, std::uint64_t seed, double spread = 0.0) {
+  Bed bed;
+  bed.radii = Eigen::VectorXd::Constant(count, kR);
+  if (spread > 0.0) {
+    std::mt19937_64 engine(seed + 1000);
+    for (int i = 0; i < count; ++i) {
+      const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;
+      bed.radii[i] = kR * (1.0 - spread + 2.0 * spread * u);
+    }
+  }
+  const DepositionOptions options{.die_radius = die_radius, .seed = seed};
+  bed.summary = deposit_ballistic(bed.radii, options, bed.positions);
+  return bed;
+}
+
+// ----------------------------------------------------------------------------------
+// Options and input.
+
+TEST(DepositionOptions, ValidateNamesTheField) {
+  EXPECT_NE(DepositionOptions{}.validate().find("die_radius"), std::string::npos);
+  DepositionOptions options{.die_radius = 5e-3};
+  EXPECT_EQ(options.validate(), "");
+  options.max_moves_per_particle = 0;
+  EXPECT_NE(options.validate().find("max_moves_per_particle"), std::string::npos);
+  options.max_moves_per_particle = 10;
+  options.max_redrops_per_particle = -1;
+  EXPECT_NE(options.validate().find("max_redrops_per_particle"), std::string::npos);
+}
+
+TEST(Deposition, InvalidInputIsReportedNotThrown) {
+  Eigen::Matrix3Xd positions;
+  Eigen::VectorXd radii = Eigen::VectorXd::Constant(3, kR);
+  radii[1] = -kR;
+  DepositionSummary summary = deposit_ballistic(radii, {.die_radius = 5e-3}, positions);
+  EXPECT_EQ(summary.status, DepositionStatus::invalid_input);
+  EXPECT_NE(summary.message.find("radii[1]"), std::string::npos);
+  radii[1] = kR;
+  summary = deposit_ballistic(radii, {.die_radius = 2.9 * kR}, positions);
+  EXPECT_EQ(summary.status, DepositionStatus::invalid_input);
+  EXPECT_NE(summary.message.find("die_radius"), std::string::npos);
+  EXPECT_EQ(positions.cols(), 0);
+  EXPECT_THROW(
+      drop_sphere(Eigen::Matrix3Xd(3, 0), Eigen::VectorXd(0), 5e-3, kR, Eigen::Vector2d(5e-3, 0.0)),
+      InputError);
+}
+
+// ----------------------------------------------------------------------------------
+// Hand cases: one drop onto a fixed arrangement, with the answer in closed form.
+
+// Three spheres on the punch, centres at distance a from the origin, 120 deg apart:
+// the dropped sphere ends over the centroid at z = R + sqrt(4R^2 - a^2), on the
+// three of them, wherever inside the triangle it was dropped (it falls on one, rolls
+// into a groove, then into the nest).
+TEST(DepositionHandCase, NestOfThreeSpheresOnThePunch) {
+  for (const double a : {2.0 / std::sqrt(3.0), 1.3}) {  // touching, then apart
+    Eigen::Matrix3Xd bed(3, 3);
+    for (int k = 0; k < 3; ++k) {
+      const double angle = 2.0 * kPi * k / 3.0;
+      bed.col(k) = Eigen::Vector3d(a * kR * std::cos(angle), a * kR * std::sin(angle), kR);
+    }
+    const Eigen::VectorXd radii = Eigen::VectorXd::Constant(3, kR);
+    const double nest = kR + kR * std::sqrt(4.0 - a * a);
+    const std::vector<Eigen::Vector2d> drops{{0.05, 0.02}, {-0.3, 0.1}, {0.2, -0.35},
+                                             {0.0, 0.4},   {0.45, 0.0}, {-0.2, -0.25}};
+    for (const Eigen::Vector2d& drop : drops) {
+      const DropResult result = drop_sphere(bed, radii, 20 * kR, kR, drop * kR);
+      SCOPED_TRACE(::testing::Message() << "a = " << a << ", drop " << drop.transpose());
+      ASSERT_TRUE(result.stable);
+      EXPECT_NEAR(result.position.z(), nest, kPositionTol * kR);
+      EXPECT_NEAR(result.position.x(), 0.0, kPositionTol * kR);
+      EXPECT_NEAR(result.position.y(), 0.0, kPositionTol * kR);
+      EXPECT_EQ(result.supports.size(), 3u);
+      EXPECT_GE(result.moves, 2);  // a drop off the centroid falls, then rolls
+    }
+  }
+}
+
+// One sphere of radius R on the punch: a sphere dropped on it rolls down the
+// vertical plane through its centre and the drop point and lands on the punch at the
+// support's equator, 2R from its centre along the drop direction.
+TEST(DepositionHandCase, RollsOffASingleSphere) {
+  const Eigen::Matrix3Xd bed = centres({{0.0, 0.0, kR}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(1, kR);
+  const Eigen::Vector2d drop(0.3 * kR, -0.4 * kR);
+  const DropResult result = drop_sphere(bed, radii, 20 * kR, kR, drop);
+  ASSERT_TRUE(result.stable);
+  const Eigen::Vector2d expected = 2.0 * kR * drop.normalized();
+  EXPECT_NEAR(result.position.z(), kR, kPositionTol * kR);
+  EXPECT_NEAR(result.position.x(), expected.x(), kPositionTol * kR);
+  EXPECT_NEAR(result.position.y(), expected.y(), kPositionTol * kR);
+  EXPECT_EQ(result.supports, std::vector<int>{kLowerPunch});
+}
+
+// A support of radius 2R: the dropped sphere leaves it at its equator (z = 2R, 3R from
+// its axis) and falls vertically to the punch, no longer touching it.
+TEST(DepositionHandCase, LeavesALargeSphereAtItsEquator) {
+  const Eigen::Matrix3Xd bed = centres({{0.0, 0.0, 2.0 * kR}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(1, 2.0 * kR);
+  const Eigen::Vector2d drop(-0.2 * kR, 0.1 * kR);
+  const DropResult result = drop_sphere(bed, radii, 20 * kR, kR, drop);
+  ASSERT_TRUE(result.stable);
+  const Eigen::Vector2d expected = 3.0 * kR * drop.normalized();
+  EXPECT_NEAR(result.position.z(), kR, kPositionTol * kR);
+  EXPECT_NEAR(result.position.x(), expected.x(), kPositionTol * kR);
+  EXPECT_NEAR(result.position.y(), expected.y(), kPositionTol * kR);
+  EXPECT_EQ(result.moves, 3);  // fall, roll to the equator, fall
+}
+
+// Dropped exactly on top of a sphere (an unstable equilibrium): it must still roll
+// off, in some direction, to the punch 2R away.
+TEST(DepositionHandCase, BalancedOnTopStillRollsOff) {
+  const Eigen::Matrix3Xd bed = centres({{0.1 * kR, 0.2 * kR, kR}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(1, kR);
+  const DropResult result =
+      drop_sphere(bed, radii, 20 * kR, kR, Eigen::Vector2d(0.1 * kR, 0.2 * kR));
+  ASSERT_TRUE(result.stable);
+  EXPECT_NEAR(result.position.z(), kR, kPositionTol * kR);
+  EXPECT_NEAR((result.position - bed.col(0)).norm(), 2.0 * kR, kPositionTol * kR);
+}
+
+// Two touching spheres on the punch along x: a sphere dropped near the middle, just
+// off their line, rolls on one into the groove, whose circle (radius sqrt(3) R in the
+// plane x = 0) takes it down to the punch at y = +-sqrt(3) R.
+TEST(DepositionHandCase, RollsDownTheGrooveOfTwoSpheres) {
+  const Eigen::Matrix3Xd bed = centres({{-kR, 0.0, kR}, {kR, 0.0, kR}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(2, kR);
+  for (const double side : {1.0, -1.0}) {
+    const DropResult result =
+        drop_sphere(bed, radii, 20 * kR, kR, Eigen::Vector2d(0.15 * kR, side * 0.05 * kR));
+    ASSERT_TRUE(result.stable);
+    EXPECT_NEAR(result.position.x(), 0.0, kPositionTol * kR);
+    EXPECT_NEAR(result.position.y(), side * std::sqrt(3.0) * kR, kPositionTol * kR);
+    EXPECT_NEAR(result.position.z(), kR, kPositionTol * kR);
+    EXPECT_EQ(result.moves, 3);  // fall, roll on one sphere, roll in the groove
+  }
+}
+
+// A tilted groove: A = (0, 0, R) on the punch, B = (2R, 0, 2.5R) held above it. A
+// sphere dropped near B rolls off B onto A and into their groove: the circle about the
+// axis a = (0.8, 0, 0.6) through q = A + s a (s = 1.25 R), radius rho = sqrt(4R^2 - s^2).
+// B's force, proportional to s m_z - a_z rho for the radial unit m of the circle,
+// vanishes at m_z = a_z rho / s: there the sphere leaves B and rolls on A alone, in
+// the vertical plane through A and that point, down to the punch at 2R from A.
+TEST(DepositionHandCase, LeavesTheUpperSupportOfATiltedGroove) {
+  const Eigen::Matrix3Xd bed = centres({{0.0, 0.0, kR}, {2.0 * kR, 0.0, 2.5 * kR}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(2, kR);
+  const Eigen::Vector3d axis(0.8, 0.0, 0.6);
+  const double s = 1.25 * kR;
+  const double rho = std::sqrt(4.0 * kR * kR - s * s);
+  const double m_z = axis.z() * rho / s;
+  const double m_x = -axis.z() * m_z / axis.x();  // m is orthogonal to the axis
+  const Eigen::Vector3d m(m_x, std::sqrt(1.0 - m_x * m_x - m_z * m_z), m_z);
+  const Eigen::Vector3d leave = bed.col(0) + s * axis + rho * m;
+  const Eigen::Vector2d expected = 2.0 * kR * leave.head<2>().normalized();
+  for (const Eigen::Vector2d& drop :
+       {Eigen::Vector2d(1.9, 0.02), Eigen::Vector2d(1.7, 0.02), Eigen::Vector2d(1.5, 0.1)}) {
+    SCOPED_TRACE(::testing::Message() << "drop " << drop.transpose() << " R");
+    const DropResult result = drop_sphere(bed, radii, 20 * kR, kR, drop * kR);
+    ASSERT_TRUE(result.stable);
+    EXPECT_NEAR(result.position.x(), expected.x(), kPositionTol * kR);
+    EXPECT_NEAR(result.position.y(), expected.y(), kPositionTol * kR);
+    EXPECT_NEAR(result.position.z(), kR, kPositionTol * kR);
+    EXPECT_EQ(result.moves, 4);  // fall, roll on B, groove, roll on A
+  }
+}
+
+// Two spheres on the punch, touching each other and the die wall at azimuths
+// +-alpha (w sin alpha = R, w = D/2 - R). Dropped between their line and the wall, a
+// sphere ends in the nest of the wall and the two spheres, which is stable (the wall
+// pushes inwards, the spheres carry the weight): azimuth 0, r = w and
+// z = R + sqrt(3R^2 - w^2 (1 - cos alpha)^2), with the wall among its supports.
+// Dropped inside their line, it rolls down the other side of the same groove to the
+// punch at x = w cos alpha - sqrt(3) R.
+TEST(DepositionHandCase, NestOfTheDieWallAndTwoSpheres) {
+  const double die_radius = 10.0 * kR;
+  const double w = die_radius - kR;
+  const double sin_a = kR / w;
+  const double cos_a = std::sqrt(1.0 - sin_a * sin_a);
+  const Eigen::Matrix3Xd bed = centres({{w * cos_a, w * sin_a, kR}, {w * cos_a, -w * sin_a, kR}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(2, kR);
+  const double nest = kR + std::sqrt(3.0 * kR * kR - w * w * (1.0 - cos_a) * (1.0 - cos_a));
+  const double b = 0.05;  // azimuth of a drop on the wall, rad
+  for (const Eigen::Vector2d& drop :
+       {Eigen::Vector2d(w, 0.0), Eigen::Vector2d(w - 0.03 * kR, 0.01 * kR),
+        Eigen::Vector2d(w * std::cos(b), w * std::sin(b)),
+        Eigen::Vector2d(w * std::cos(b), -w * std::sin(b))}) {
+    SCOPED_TRACE(::testing::Message() << "drop " << (drop / kR).transpose() << " R");
+    const DropResult result = drop_sphere(bed, radii, die_radius, kR, drop);
+    ASSERT_TRUE(result.stable);
+    EXPECT_NEAR(result.position.x(), w, kPositionTol * kR);
+    EXPECT_NEAR(result.position.y(), 0.0, kPositionTol * kR);
+    EXPECT_NEAR(result.position.z(), nest, kPositionTol * kR);
+    EXPECT_TRUE(has_support(result, kDieWall));
+    EXPECT_TRUE(has_support(result, 0) && has_support(result, 1));
+  }
+  const DropResult inside =
+      drop_sphere(bed, radii, die_radius, kR, Eigen::Vector2d(w - 0.3 * kR, 0.2 * kR));
+  ASSERT_TRUE(inside.stable);
+  EXPECT_NEAR(inside.position.x(), w * cos_a - std::sqrt(3.0) * kR, kPositionTol * kR);
+  EXPECT_NEAR(inside.position.y(), 0.0, kPositionTol * kR);
+  EXPECT_NEAR(inside.position.z(), kR, kPositionTol * kR);
+}
+
+// A sphere of radius 1.2 R on the punch, 0.3 R from the wall. A sphere dropped just
+// outside it rolls outwards onto the wall, then down the groove of the wall and the
+// sphere (the intersection of a cylinder and a sphere), leaves at the sphere's
+// equator (z = 1.2 R) and slides down the wall to the punch: it ends at r = w,
+// z = R, 2.2 R horizontally from the support, on the side it was dropped.
+TEST(DepositionHandCase, RollsDownTheGrooveOfTheWallAndASphere) {
+  const double die_radius = 10.0 * kR;
+  const double w = die_radius - kR;
+  const double rb = 1.2 * kR;
+  const double rho = die_radius - rb - 0.3 * kR;  // support centre from the axis
+  const Eigen::Matrix3Xd bed = centres({{rho, 0.0, rb}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(1, rb);
+  // End: r = w and 2.2 R from (rho, 0) horizontally: x = (w^2 + rho^2 - d^2) / (2 rho).
+  const double d = kR + rb;
+  const double x_end = (w * w + rho * rho - d * d) / (2.0 * rho);
+  const double y_end = std::sqrt(w * w - x_end * x_end);
+  for (const double side : {1.0, -1.0}) {
+    const DropResult result =
+        drop_sphere(bed, radii, die_radius, kR, Eigen::Vector2d(rho + 0.25 * kR, side * 0.3 * kR));
+    ASSERT_TRUE(result.stable);
+    EXPECT_NEAR(result.position.x(), x_end, kPositionTol * kR);
+    EXPECT_NEAR(result.position.y(), side * y_end, kPositionTol * kR);
+    EXPECT_NEAR(result.position.z(), kR, kPositionTol * kR);
+    EXPECT_EQ(result.moves, 4);  // fall, roll on the sphere, wall groove, slide down
+  }
+}
+
+TEST(DepositionHandCase, RunningOutOfMovesIsReported) {
+  const Eigen::Matrix3Xd bed = centres({{0.0, 0.0, kR}});
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(1, kR);
+  const DropResult result =
+      drop_sphere(bed, radii, 20 * kR, kR, Eigen::Vector2d(0.3 * kR, 0.0), /*max_moves=*/1);
+  EXPECT_FALSE(result.stable);
+  EXPECT_EQ(result.moves, 1);
+  EXPECT_GT(result.position.z(), kR);  // still on the support, not yet on the punch
+}
+
+// ----------------------------------------------------------------------------------
+// check_bed must be able to fail.
+
+TEST(DepositionCheck, DetectsEachKindOfDefect) {
+  const double die_radius = 10.0 * kR;
+  const double tol = kContactTol * kR;
+  const Eigen::VectorXd two = Eigen::VectorXd::Constant(2, kR);
+  // Two spheres side by side on the punch: fine.
+  StabilityReport report =
+      check_bed(centres({{0.0, 0.0, kR}, {2.0 * kR, 0.0, kR}}), two, die_radius, tol);
+  EXPECT_TRUE(report.ok) << report.message;
+  EXPECT_EQ(report.on_punch, 2);
+  // Overlap by 1e-8 R.
+  report = check_bed(centres({{0.0, 0.0, kR}, {(2.0 - 1e-8) * kR, 0.0, kR}}), two, die_radius, tol);
+  EXPECT_FALSE(report.ok);
+  EXPECT_EQ(report.overlapping_pairs, 1);
+  EXPECT_NEAR(report.max_overlap, 1e-8 * kR, 1e-12 * kR);
+  // Floating above the punch, and resting on one sphere only.
+  report = check_bed(centres({{0.0, 0.0, kR}, {0.0, 0.0, 3.0 * kR}}), two, die_radius, tol);
+  EXPECT_FALSE(report.ok);
+  EXPECT_EQ(report.unstable, 1);
+  EXPECT_EQ(report.first_unstable, 1);
+  // Through the wall, and below the punch.
+  report = check_bed(centres({{die_radius - 0.9 * kR, 0.0, kR}, {0.0, 0.0, 0.9 * kR}}), two,
+                     die_radius, tol);
+  EXPECT_EQ(report.outside_die, 1);
+  EXPECT_EQ(report.below_punch, 1);
+  // On three spheres, but outside their triangle: unstable.
+  Eigen::Matrix3Xd four(3, 4);
+  for (int k = 0; k < 3; ++k) {
+    const double angle = 2.0 * kPi * k / 3.0;
+    four.col(k) = Eigen::Vector3d(1.3 * kR * std::cos(angle), 1.3 * kR * std::sin(angle), kR);
+  }
+  const Eigen::VectorXd radii4 = Eigen::VectorXd::Constant(4, kR);
+  four.col(3) = Eigen::Vector3d(0.0, 0.0, kR + kR * std::sqrt(4.0 - 1.69));
+  EXPECT_TRUE(check_bed(four, radii4, die_radius, tol).ok);
+  four.col(3) = four.col(0) + Eigen::Vector3d(0.0, 0.0, 2.0 * kR);  // on top of one
+  EXPECT_EQ(check_bed(four, radii4, die_radius, tol).unstable, 1);
+}
+
+// ----------------------------------------------------------------------------------
+// Whole beds.
+
+TEST(Deposition, NoOverlapNoEscapeNothingBelowThePunch) {
+  const double die_radius = 10.0 * kR;
+  const Bed bed = deposit(3000, die_radius, 11);
+  ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
+  ASSERT_EQ(bed.positions.cols(), 3000);
+  EXPECT_LE(max_pair_overlap(bed.positions, bed.radii), kContactTol * kR);
+  double max_r = 0.0;
+  double min_z = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < bed.positions.cols(); ++i) {
+    max_r = std::max(max_r, std::hypot(bed.positions(0, i), bed.positions(1, i)));
+    min_z = std::min(min_z, bed.positions(2, i));
+  }
+  EXPECT_LE(max_r + kR, die_radius + kContactTol * kR);
+  EXPECT_GE(min_z - kR, -kContactTol * kR);
+  // The bed reaches the wall and the punch: contacts are exact, not approximate.
+  EXPECT_GE(max_r + kR, die_radius - kContactTol * kR);
+  EXPECT_LE(min_z - kR, kContactTol * kR);
+}
+
+TEST(Deposition, EverySphereIsStable) {
+  const double die_radius = 10.0 * kR;
+  const Bed bed = deposit(3000, die_radius, 12);
+  ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
+  const StabilityReport report = check_bed(bed.positions, bed.radii, die_radius, kContactTol * kR);
+  EXPECT_TRUE(report.ok) << report.message;
+  EXPECT_EQ(report.unstable, 0);
+  EXPECT_EQ(report.on_punch, bed.summary.on_punch);
+  EXPECT_GT(bed.summary.on_die_wall, 0);  // the wall does carry spheres
+  EXPECT_GT(report.on_die_wall, 0);       // ... some of them with no other stable triple
+  EXPECT_NEAR(report.bed_height, bed.summary.bed_height, 1e-15);
+  EXPECT_NEAR(report.packing_fraction, bed.summary.packing_fraction, 1e-12);
+  EXPECT_EQ(bed.summary.redrops, 0);
+  EXPECT_GT(bed.summary.total_moves, 3000);
+}
+
+// Bulk fraction (Visscher-Bolsterli: about 0.58) in the region 4R from the wall, the
+// punch and the free surface (bulk_region), measured exactly (solid_fraction). Lower
+// within a diameter of the wall and of the punch (PHYSICS.md section 5).
+void expect_reference_densities(const Bed& bed, double die_radius) {
+  ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
+  const Region bulk = bulk_region(bed.positions, bed.radii, die_radius, kR);
+  ASSERT_GT(bulk.z1 - bulk.z0, 8.0 * kR);
+  const double phi = solid_fraction(bed.positions, bed.radii, bulk);
+  EXPECT_GT(phi, 0.57);
+  EXPECT_LT(phi, 0.60);
+  // First layer on the punch, and the ring one diameter wide along the wall.
+  const Region punch_layer{.radius = bulk.radius, .z0 = 0.0, .z1 = 2.0 * kR};
+  EXPECT_LT(solid_fraction(bed.positions, bed.radii, punch_layer), phi - 0.05);
+  const Region all_wide{.radius = die_radius, .z0 = bulk.z0, .z1 = bulk.z1};
+  const Region inner{.radius = die_radius - 2.0 * kR, .z0 = bulk.z0, .z1 = bulk.z1};
+  const double ring = (solid_fraction(bed.positions, bed.radii, all_wide) * all_wide.volume() -
+                       solid_fraction(bed.positions, bed.radii, inner) * inner.volume()) /
+                      (all_wide.volume() - inner.volume());
+  EXPECT_LT(ring, phi - 0.02);
+  EXPECT_LT(bed.summary.packing_fraction, phi);  // the rough top counts in the overall value
+}
+
+TEST(Deposition, BulkPackingFractionInANarrowDie) {
+  const double die_radius = 12.0 * kR;
+  expect_reference_densities(deposit(5000, die_radius, 21), die_radius);
+}
+
+// The reference die, 40 diameters wide (12,000 spheres: about 17 R of dense bed).
+TEST(Deposition, BulkPackingFractionInADieFortyDiametersWide) {
+  const double die_radius = 40.0 * kR;
+  expect_reference_densities(deposit(12000, die_radius, 22), die_radius);
+}
+
+// Every sphere brings exactly three contacts (its supports) and receives on average
+// three from the spheres above, so the mean number of touching neighbours of bulk
+// spheres is 6; spurious contacts or missing supports would move it.
+TEST(Deposition, BulkCoordinationIsSix) {
+  const double die_radius = 10.0 * kR;
+  const Bed bed = deposit(4000, die_radius, 41);
+  ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
+  const Eigen::Index n = bed.positions.cols();
+  std::vector<int> z(static_cast<std::size_t>(n), 0);
+  const double* p = bed.positions.data();
+  const double touch = 2.0 * kR * (1.0 + kContactTol);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      const double dx = p[3 * i] - p[3 * j];
+      const double dy = p[3 * i + 1] - p[3 * j + 1];
+      const double dz = p[3 * i + 2] - p[3 * j + 2];
+      if (dx * dx + dy * dy + dz * dz <= touch * touch) {
+        ++z[static_cast<std::size_t>(i)];
+        ++z[static_cast<std::size_t>(j)];
+      }
+    }
+  }
+  const Region bulk = bulk_region(bed.positions, bed.radii, die_radius, kR);
+  double sum = 0.0;
+  int count = 0;
+  int too_few_contacts = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double z_i = bed.positions(2, i);
+    if (z_i - kR > kContactTol * kR && z[static_cast<std::size_t>(i)] < 2) ++too_few_contacts;
+    if (std::hypot(bed.positions(0, i), bed.positions(1, i)) > bulk.radius || z_i < bulk.z0 ||
+        z_i > bulk.z1) {
+      continue;
+    }
+    sum += z[static_cast<std::size_t>(i)];
+    ++count;
+  }
+  ASSERT_GT(count, 500);
+  EXPECT_NEAR(sum / count, 6.0, 0.15);
+  EXPECT_EQ(too_few_contacts, 0);  // off the punch: >= 2 spheres (and the wall) or 3
+}
+
+TEST(Deposition, SameSeedSameBedDifferentSeedDifferentBed) {
+  const double die_radius = 10.0 * kR;
+  const Bed a = deposit(2000, die_radius, 5);
+  const Bed b = deposit(2000, die_radius, 5);
+  const Bed c = deposit(2000, die_radius, 6);
+  ASSERT_TRUE(a.summary.ok() && b.summary.ok() && c.summary.ok());
+  EXPECT_EQ(std::memcmp(a.positions.data(), b.positions.data(),
+                        sizeof(double) * static_cast<std::size_t>(a.positions.size())),
+            0);
+  EXPECT_EQ(a.summary.total_moves, b.summary.total_moves);
+  EXPECT_GT((a.positions - c.positions).cwiseAbs().maxCoeff(), kR);
+}
+
+// The bed of a seed does not depend on compiler, optimisation level or maths library
+// (only IEEE-exact operations are used): this checksum was produced alike by GCC 12
+// at -O0 and -O2 and by Clang 14 at -O2, for the default x86-64 target (builds that
+// let the compiler fuse a*b+c, e.g. -march=native with GCC, give other, equally
+// valid beds). A deliberate change of the algorithm changes it: the failure message
+// prints the new value to paste here.
+TEST(Deposition, SeedGivesTheSameBedOnEveryBuild) {
+  const Bed bed = deposit(1000, 10.0 * kR, 2024);
+  ASSERT_TRUE(bed.summary.ok());
+  EXPECT_EQ(fnv1a(bed.positions), 0xd52fbdaa4f001c44ull) << std::hex << fnv1a(bed.positions);
+}
+
+TEST(Deposition, PolydisperseBedsAreStableWithoutOverlap) {
+  const double die_radius = 12.0 * kR;
+  const Bed bed = deposit(3000, die_radius, 31, /*spread=*/0.2);  // uniform 0.8 - 1.2 R
+  ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
+  EXPECT_GT(bed.radii.maxCoeff(), 1.19 * kR);
+  EXPECT_LT(bed.radii.minCoeff(), 0.81 * kR);
+  EXPECT_LE(max_pair_overlap(bed.positions, bed.radii), kContactTol * kR);
+  const StabilityReport report = check_bed(bed.positions, bed.radii, die_radius, kContactTol * kR);
+  EXPECT_TRUE(report.ok) << report.message;
+}
+
+TEST(Deposition, ExhaustedRedropsAreReportedAsFailure) {
+  Eigen::Matrix3Xd positions;
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(40, kR);
+  const DepositionOptions options{.die_radius = 3.0 * kR,
+                                  .seed = 3,
+                                  .max_moves_per_particle = 1,
+                                  .max_redrops_per_particle = 2};
+  const DepositionSummary summary = deposit_ballistic(radii, options, positions);
+  EXPECT_EQ(summary.status, DepositionStatus::failed);
+  EXPECT_FALSE(summary.ok());
+  EXPECT_NE(summary.message.find("no stable position"), std::string::npos);
+  EXPECT_LT(summary.particles, 40);
+  EXPECT_EQ(positions.cols(), summary.particles);
+  EXPECT_GE(summary.redrops, 3);
+}
+
+// The reference bed: 40,000 spheres, R = 0.125 mm, 10 mm die. Timed (median of three
+// runs; the target is 5 s on two cores) in optimised builds only.
+TEST(DepositionReference, FortyThousandSpheresInTheReferenceDie) {
+#ifndef NDEBUG
+  GTEST_SKIP() << "timed in optimised builds only";
+#endif
+  const double die_radius = 5e-3;
+  std::vector<double> seconds;
+  Bed bed;
+  for (int run = 0; run < 3; ++run) {
+    bed = deposit(40000, die_radius, 1);
+    ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
+    seconds.push_back(bed.summary.seconds);
+  }
+  std::sort(seconds.begin(), seconds.end());
+  const Region bulk = bulk_region(bed.positions, bed.radii, die_radius, kR);
+  const double phi = solid_fraction(bed.positions, bed.radii, bulk);
+  const StabilityReport report = check_bed(bed.positions, bed.radii, die_radius, kContactTol * kR);
+  std::printf(
+      "40k reference bed: median %.3f s; bulk packing fraction %.4f; overall %.4f "
+      "(bed height %.4f mm); %lld moves; %d on the punch, %d on the wall\n",
+      seconds[1], phi, bed.summary.packing_fraction, bed.summary.bed_height * 1e3,
+      static_cast<long long>(bed.summary.total_moves), bed.summary.on_punch,
+      bed.summary.on_die_wall);
+  EXPECT_LT(seconds[1], 5.0);
+  EXPECT_TRUE(report.ok) << report.message;
+  EXPECT_GT(phi, 0.57);
+  EXPECT_LT(phi, 0.60);
+}
+
+}  // namespace
+}  // namespace gcm::solver
