@@ -33,7 +33,9 @@ std::string path_of(const std::vector<Level>& levels) {
   std::string path;
   for (const Level& level : levels) {
     if (level.array) {
-      path += "[" + std::to_string(level.index) + "]";
+      path += '[';
+      path += std::to_string(level.index);
+      path += ']';
     } else if (!level.key.empty()) {
       if (!path.empty()) path += ".";
       path += level.key;

@@ -192,7 +192,7 @@ PackingFile read_dump(const std::vector<TextLine>& all_lines, const std::string&
   }
   std::vector<Row> last_snapshot;
   bool have_snapshot = false;
-  std::optional<std::int64_t> atom_count;  // of the snapshot being read
+  std::int64_t atom_count = -1;  // of the snapshot being read; -1: not seen yet
   int count_line = 0;
   int timestep_line = 0;
   bool after_atoms = false;
@@ -211,8 +211,7 @@ PackingFile read_dump(const std::vector<TextLine>& all_lines, const std::string&
     if (!text.starts_with("ITEM:")) {
       if (after_atoms) {
         throw InputError(where + ": more atom lines than ITEM: NUMBER OF ATOMS says (" +
-                         std::to_string(*atom_count) + ", line " + std::to_string(count_line) +
-                         ")");
+                         std::to_string(atom_count) + ", line " + std::to_string(count_line) + ")");
       }
       throw InputError(where + ": expected an 'ITEM:' line, got '" + std::string(text) + "'");
     }
@@ -221,32 +220,33 @@ PackingFile read_dump(const std::vector<TextLine>& all_lines, const std::string&
     if (item == "TIMESTEP") {
       const TextLine& value = next_value_line(line);
       parse_integer_field(trim(value.text), location(source, value.number), "TIMESTEP");
-      atom_count.reset();
+      atom_count = -1;
       timestep_line = line.number;
     } else if (item == "NUMBER OF ATOMS") {
       const TextLine& value = next_value_line(line);
       atom_count =
           parse_integer_field(trim(value.text), location(source, value.number), "NUMBER OF ATOMS");
-      if (*atom_count < 0) {
+      if (atom_count < 0) {
         throw InputError(location(source, value.number) + ": NUMBER OF ATOMS must be >= 0");
       }
       count_line = line.number;
     } else if (item.starts_with("BOX BOUNDS")) {
       for (int axis = 0; axis < 3; ++axis) next_value_line(line);
     } else if (item.starts_with("ATOMS")) {
-      if (timestep_line == 0 || !atom_count) {
+      if (timestep_line == 0 || atom_count < 0) {
         throw InputError(where +
                          ": ITEM: ATOMS without ITEM: TIMESTEP and NUMBER OF ATOMS before it");
       }
       const DumpColumns columns = parse_atoms_header(item.substr(5), where);
       std::vector<Row> rows;
-      rows.reserve(static_cast<std::size_t>(*atom_count));
-      for (std::int64_t atom = 0; atom < *atom_count; ++atom) {
+      const std::int64_t expected = atom_count;
+      rows.reserve(static_cast<std::size_t>(expected));
+      for (std::int64_t atom = 0; atom < expected; ++atom) {
         if (k >= lines.size() || trim(lines[k]->text).starts_with("ITEM:")) {
           const int at = k < lines.size() ? lines[k]->number : lines.back()->number;
           throw InputError(location(source, at) + ": found " + std::to_string(atom) +
                            " atom lines, but ITEM: NUMBER OF ATOMS on line " +
-                           std::to_string(count_line) + " says " + std::to_string(*atom_count));
+                           std::to_string(count_line) + " says " + std::to_string(expected));
         }
         rows.push_back(parse_atom(*lines[k++], columns, line.number, source, materials));
       }

@@ -170,7 +170,7 @@ NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law) {
   EquilibriumSummary ignored;
   refresh_network(state, ignored);
   NonlocalSummary nonlocal = law.solve_nonlocal(state.network, state.nonlocal);
-  evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+  evaluate_mechanics(state.network, state.nonlocal, Stiffness::exact, state.mechanics);
   return nonlocal;
 }
 
@@ -213,11 +213,11 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
 
   refresh_network(state, summary);
   if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
-    evaluate_mechanics(state.network, state.nonlocal, false, state.mechanics);
+    evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
     measure();
     return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
   }
-  evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+  evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
   measure();
   summary.initial_residual = summary.residual;
   const double initial_force = std::max(summary.max_net_force, 1e-300);
@@ -282,7 +282,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       x() += dt * velocity;
       refresh_network(state, summary);
       if (!solve_nonlocal().converged) return false;
-      evaluate_mechanics(state.network, state.nonlocal, false, state.mechanics);
+      evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
       measure();
       // A contact that closes makes its particles stiffer than their mass assumed:
       // masses only grow, which keeps the explicit integration stable.
@@ -298,7 +298,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       }
     }
     relaxation_target *= 0.1;
-    evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+    evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
     measure();
     return true;
   };
@@ -344,7 +344,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     Eigen::Map<Eigen::VectorXd>(trial_positions.data(), trial_positions.size()) += step;
     std::swap(state.positions, trial_positions);
     refresh_network(state, summary);
-    evaluate_mechanics(state.network, state.nonlocal, true, trial);
+    evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, trial);
     const double energy_now = state.mechanics.energy;
     double actual = energy_now - trial.energy;
     // Near convergence the energy difference drowns in round-off: use the
@@ -368,14 +368,14 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         measure();
         return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
       }
-      evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+      evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
       measure();
     } else {
       ++summary.rejected_steps;
       std::swap(state.positions, trial_positions);
       refresh_network(state, summary);
       // The trial may have rebuilt the network: re-evaluate at the restored positions.
-      evaluate_mechanics(state.network, state.nonlocal, true, state.mechanics);
+      evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
       ++rejected_in_a_row;
     }
     if (rejected_in_a_row >= kStallSteps && relaxation_budget > 0) {

@@ -10,7 +10,8 @@ double Mechanics::max_net_force() const {
 }
 
 void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
-                        bool with_stiffness, Mechanics& mechanics) {
+                        Stiffness stiffness, Mechanics& mechanics) {
+  const bool with_stiffness = stiffness != Stiffness::none;
   const int contacts = network.size();
   const int particles = network.particle_count();
   mechanics.force.resize(contacts);
@@ -45,7 +46,10 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
         break;
       }
       default:
-        block = slope * nn - (p / network.distance[c]) * (Eigen::Matrix3d::Identity() - nn);
+        block = slope * nn;
+        if (stiffness == Stiffness::exact) {
+          block -= (p / network.distance[c]) * (Eigen::Matrix3d::Identity() - nn);
+        }
     }
   }
 

@@ -184,7 +184,7 @@ TEST_P(LawContract, StiffnessMatchesFiniteDifferencesV8) {
       x.data()[k] += sign * h;
       state.network.update(x, state.die);
       Mechanics mechanics;
-      evaluate_mechanics(state.network, frozen, false, mechanics);
+      evaluate_mechanics(state.network, frozen, Stiffness::none, mechanics);
       (sign > 0 ? plus : minus) = Eigen::Map<const Eigen::VectorXd>(mechanics.net_force.data(), n);
     }
     const Eigen::VectorXd column = (plus - minus) / (2 * h);

@@ -17,6 +17,12 @@ namespace gcm::solver {
 ///   punch:       B = P' e_z e_z^T
 ///   die wall:    B = P' e e^T + (P/r_i)(I_xy - e e^T)   (the normal turns with the particle)
 /// with P' = (3/2) n_H delta^(1/2). The force Jacobian of PHYSICS.md is K = dF/dx = -H.
+///
+/// The pair's geometric term -(P/r)(I - n n^T) makes H indefinite (a compressed chain
+/// buckles); it is smaller than the normal term by delta/r. `Stiffness::convex` drops
+/// it, giving a positive semi-definite model for Newton steps (Gauss-Newton-like; the
+/// trust region accounts for the difference), `Stiffness::exact` keeps it.
+enum class Stiffness { none, exact, convex };
 struct Mechanics {
   std::vector<double> force;           ///< P per contact, N
   std::vector<double> slope;           ///< dP/d(delta) per contact, N/m
@@ -36,7 +42,7 @@ struct Mechanics {
 /// Evaluates `mechanics` for `network` (kinematics up to date) and `nonlocal` (one
 /// gNL per contact). O(M), parallel, deterministic for any thread count.
 void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
-                        bool with_stiffness, Mechanics& mechanics);
+                        Stiffness stiffness, Mechanics& mechanics);
 
 /// y = H v for the energy Hessian H = -K (v, y of size 3N, particle-major). O(M).
 void apply_hessian(const ContactNetwork& network, const Mechanics& mechanics,
