@@ -1,4 +1,6 @@
 # The command-line programs: thin, they parse arguments, call the libraries, print.
+# Every program lands in build/<preset>/apps/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_executable(gcm-simulate
   gcm_simulate/main.cpp
   gcm_simulate/bed.cpp
@@ -7,3 +9,4 @@ add_executable(gcm-simulate
 target_link_libraries(gcm-simulate PRIVATE gcm::solver gcm::io fmt::fmt OpenMP::OpenMP_CXX)
 gcm_set_warnings(gcm-simulate)
 install(TARGETS gcm-simulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_subdirectory(gcm_deposit)

@@ -18,3 +18,11 @@ add_subdirectory(fitting)
 add_subdirectory(solver)
 add_subdirectory(io)
 add_subdirectory(apps)
+
+# find_package(gcm) from an installed tree (after the build: install needs every target).
+add_test(NAME gcm_consumer.FindPackageAndLinkSolver
+         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(gcm_consumer.FindPackageAndLinkSolver PROPERTIES TIMEOUT 600)

@@ -65,8 +65,10 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
       progress.message(fmt::format("resuming after step {}", *last));
     }
   } else {
-    run.emplace(io::RunDirectory::create(request.out, config,
-                                         io::current_provenance(threads, config.bed.seed)));
+    run.emplace(io::RunDirectory::create(
+        request.out, config,
+        io::current_provenance(threads,
+                               config.bed.method == BedMethod::ballistic ? config.bed.seed : 0)));
   }
 
   if (!current) {
