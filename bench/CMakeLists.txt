@@ -1,1 +1,5 @@
-# Benchmarks: see the performance issue.
+# Benchmarks (Google Benchmark from Debian). Speed is measured here, never in tests.
+find_package(benchmark REQUIRED)
+add_executable(gcm_micro_bench micro_bench.cpp)
+target_link_libraries(gcm_micro_bench PRIVATE gcm::solver benchmark::benchmark OpenMP::OpenMP_CXX)
+gcm_set_warnings(gcm_micro_bench)
