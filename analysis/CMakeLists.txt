@@ -1,1 +1,23 @@
-# analysis: see its issue
+# analysis: coordination, neighbours, pressures, force and contact-radius networks, the
+# paper's fitted laws and the report (DESIGN.md section 2). Depends on core and fitting
+# only; nlohmann-json and fmt stay behind the .cpp files.
+gcm_add_module(analysis
+  SOURCES
+    src/binomial.cpp
+    src/bulk.cpp
+    src/contact_network.cpp
+    src/coordination.cpp
+    src/distribution_fit.cpp
+    src/frame_analysis.cpp
+    src/histogram.cpp
+    src/jamming.cpp
+    src/laws.cpp
+    src/options.cpp
+    src/plots.cpp
+    src/pressure.cpp
+    src/report.cpp
+    src/report_json.cpp
+    src/run_analysis.cpp
+    src/tables.cpp
+  PUBLIC_DEPS gcm::core gcm::fitting
+  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)

@@ -10,3 +10,5 @@ target_link_libraries(gcm-simulate PRIVATE gcm::solver gcm::io fmt::fmt OpenMP::
 gcm_set_warnings(gcm-simulate)
 install(TARGETS gcm-simulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(gcm_deposit)
+add_subdirectory(gcm_export)
+add_subdirectory(gcm_analyze)

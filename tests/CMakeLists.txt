@@ -26,3 +26,8 @@ add_test(NAME gcm_consumer.FindPackageAndLinkSolver
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(gcm_consumer.FindPackageAndLinkSolver PROPERTIES TIMEOUT 600)
+
+if(GCM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+add_subdirectory(analysis)

@@ -61,6 +61,15 @@ Bed make_bed(const SimulationConfig& config) {
     io::check_packing_in_die(bed.packing, die_radius, io::kDefaultOverlapToleranceRadii, source,
                              file.lines);
     bed.die = die_of_bed(bed.packing, die_radius, config.bed);
+    // check_packing_between_punches takes z_lower < z_upper as given; a bed.z_lower above
+    // the packing, or coordinates so large that z - R == z + R, would break that.
+    if (!(std::isfinite(bed.die.z_lower) && std::isfinite(bed.die.z_upper) &&
+          bed.die.z_lower < bed.die.z_upper)) {
+      throw InputError(fmt::format(
+          "{}: no room between the punches: bed.z_lower = {} m, bed.z_upper = {} m (by default "
+          "the lowest and highest sphere surfaces)",
+          source, bed.die.z_lower, bed.die.z_upper));
+    }
     io::check_packing_between_punches(bed.packing, bed.die.z_lower, bed.die.z_upper,
                                       io::kDefaultOverlapToleranceRadii, source, file.lines);
     bed.summary = fmt::format("imported {} spheres from {}", bed.packing.size(), source);

@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -51,6 +52,27 @@ int parse_threads(std::string_view text) {
   return value;
 }
 
+// Every message is ONE stderr line, which scripts may rely on: control characters that
+// user input can carry into a message (a JSON key holding "\n", a CSV field with a
+// stray '\r') are escaped.
+std::string one_line(std::string_view text) {
+  std::string line;
+  line.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte == '\n') {
+      line += "\\n";
+    } else if (byte == '\r') {
+      line += "\\r";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      line += fmt::format("\\x{:02x}", byte);
+    } else {
+      line += c;
+    }
+  }
+  return line;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,17 +109,23 @@ int main(int argc, char** argv) {
     }
     if (config_file.empty()) throw UsageError("--config FILE is required");
     if (request.out.empty()) throw UsageError("--out DIR is required");
+    std::error_code error;
+    if (std::filesystem::exists(request.out, error) &&
+        !std::filesystem::is_directory(request.out, error)) {
+      throw gcm::InputError(
+          fmt::format("--out {}: exists and is not a directory", request.out.string()));
+    }
     request.config = gcm::io::read_config(config_file);
     gcm::apps::Progress progress(quiet);
     return gcm::apps::run_simulation(request, progress);
   } catch (const UsageError& error) {
-    fmt::print(stderr, "gcm-simulate: {}\n(see gcm-simulate --help)\n", error.what());
+    fmt::print(stderr, "gcm-simulate: {} (see gcm-simulate --help)\n", one_line(error.what()));
     return 2;
   } catch (const gcm::InputError& error) {
-    fmt::print(stderr, "gcm-simulate: {}\n", error.what());
+    fmt::print(stderr, "gcm-simulate: {}\n", one_line(error.what()));
     return 2;
   } catch (const std::exception& error) {
-    fmt::print(stderr, "gcm-simulate: error: {}\n", error.what());
+    fmt::print(stderr, "gcm-simulate: error: {}\n", one_line(error.what()));
     return 1;
   }
 }

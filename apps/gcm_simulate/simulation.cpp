@@ -42,12 +42,16 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
   std::optional<io::RunDirectory> run;
   std::optional<Frame> current;
   Die bed_die;
-  if (request.resume && std::filesystem::exists(io::run_file(request.out))) {
-    io::ResumedRun resumed = io::RunDirectory::resume(request.out);
-    if (!same_physics(resumed.run.manifest().config, config)) {
+  const bool resuming = request.resume && std::filesystem::exists(io::run_file(request.out));
+  if (resuming) {
+    // Compared before RunDirectory::resume, which tidies the directory and rewrites
+    // run.json: a refused --resume leaves the run as it was. (The config in run.json never
+    // changes once written, so reading it without the lock is safe.)
+    if (!same_physics(io::read_run(request.out).config, config)) {
       throw InputError(fmt::format("--resume: the config differs from the one in {}",
                                    io::run_file(request.out).string()));
     }
+    io::ResumedRun resumed = io::RunDirectory::resume(request.out);
     for (const auto& line : resumed.report.dropped) progress.message("dropped " + line);
     for (const auto& file : resumed.report.removed) {
       progress.message("removed stray file " + file.string());
@@ -64,15 +68,25 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
           .radius = 0.5 * config.die.diameter, .z_lower = first.z_lower, .z_upper = first.z_upper};
       progress.message(fmt::format("resuming after step {}", *last));
     }
-  } else {
-    run.emplace(io::RunDirectory::create(
-        request.out, config,
-        io::current_provenance(threads,
-                               config.bed.method == BedMethod::ballistic ? config.bed.seed : 0)));
+  } else if (std::filesystem::exists(io::run_file(request.out))) {
+    // RunDirectory::create checks this again under the lock; checked here too so that no
+    // bed is built for a run that will be refused.
+    throw InputError(request.out.string() +
+                     ": already holds a run (run.json); continue it with --resume or choose "
+                     "another output directory");
   }
 
   if (!current) {
+    // The bed and the schedule are checked before the run directory is created: bad input
+    // (a malformed packing, a final density below the bed's) leaves nothing behind.
     const Bed bed = make_bed(config);
+    static_cast<void>(solver::punch_schedule(bed.packing, bed.die, config.compaction));
+    if (!run) {
+      run.emplace(io::RunDirectory::create(
+          request.out, config,
+          io::current_provenance(threads,
+                                 config.bed.method == BedMethod::ballistic ? config.bed.seed : 0)));
+    }
     progress.message(bed.summary);
     bed_die = bed.die;
     current = solver::initial_frame(bed.packing, bed.die, *law, config.solver);

@@ -208,11 +208,19 @@ class FrameWriter {
     dataset(group, name, H5T_STD_I32LE, H5T_NATIVE_INT, {values.size()}, values.data());
   }
 
-  void write(const Frame& frame) const {
+  /// The bytes of the frame file. The file is built in memory (HDF5's core driver, no
+  /// backing store) and written by the caller: HDF5 never meets a file system error.
+  /// (With HDF5 1.10.8, an H5Fclose that fails on a full disk leaves the library in a
+  /// state where its exit handler crashes the process with SIGSEGV.)
+  std::string image(const Frame& frame) const {
     const H5Object access = file_access_properties();
-    if (!access.valid()) fail("cannot create file access properties");
+    constexpr std::size_t kCoreIncrement = std::size_t{1} << 20;
+    if (!access.valid() ||
+        H5Pset_fapl_core(access.get(), kCoreIncrement, /*backing_store=*/false) < 0) {
+      fail("cannot create file access properties");
+    }
     H5Object file = checked(H5Fcreate(file_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()),
-                            H5Fclose, "cannot create the file");
+                            H5Fclose, "cannot create the file in memory");
     const hid_t root = file.get();
     attribute(root, "format", std::string(kFormat));
     attribute(root, "format_version", kFormatVersion);
@@ -250,7 +258,15 @@ class FrameWriter {
       doubles(contacts.get(), "force", set.force);
       doubles(contacts.get(), "radius", set.radius);
     }
-    if (!file.close()) fail("cannot close the file (data may not have been written)");
+    check(H5Fflush(root, H5F_SCOPE_GLOBAL), "cannot flush the file image");
+    const ssize_t size = H5Fget_file_image(root, nullptr, 0);
+    if (size <= 0) fail("cannot get the size of the file image");
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    if (H5Fget_file_image(root, bytes.data(), bytes.size()) != size) {
+      fail("cannot copy the file image");
+    }
+    if (!file.close()) fail("cannot close the file in memory");
+    return bytes;
   }
 
  private:
@@ -359,7 +375,36 @@ class FrameReader {
       fail(fmt::format("dataset {}: expected shape [{}], got [{}]", name, fmt::join(shape, ", "),
                        fmt::join(actual, ", ")));
     }
+    hsize_t elements = 1;
+    for (const hsize_t dim : shape) elements *= dim;
+    check_storage(set, type, name, elements);
     return set;
+  }
+
+  /// Refuses a dataset whose stored bytes cannot hold its `elements` values, before
+  /// anything is allocated for it: a corrupt or hostile file of a few kilobytes may claim
+  /// billions of entries (HDF5 reads unallocated storage as fill values without error),
+  /// and the reader would allocate tens of gigabytes. Filtered (compressed) data may be
+  /// smaller than its values, by at most kMaxCompressionRatio.
+  void check_storage(const H5Object& set, const H5Object& type, const char* name,
+                     hsize_t elements) const {
+    if (elements == 0) return;
+    constexpr hsize_t kMaxCompressionRatio = 1024;
+    H5D_space_status_t status = H5D_SPACE_STATUS_ERROR;
+    if (H5Dget_space_status(set.get(), &status) < 0 || status != H5D_SPACE_STATUS_ALLOCATED) {
+      fail(fmt::format("dataset {}: {} entries but no data stored (truncated or corrupt file)",
+                       name, elements));
+    }
+    const H5Object properties(H5Dget_create_plist(set.get()), H5Pclose);
+    const int filters = properties.valid() ? H5Pget_nfilters(properties.get()) : -1;
+    if (filters < 0) fail(fmt::format("dataset {}: unreadable creation properties", name));
+    const hsize_t needed = elements * H5Tget_size(type.get());
+    const hsize_t stored = H5Dget_storage_size(set.get());
+    if (stored < (filters == 0 ? needed : needed / kMaxCompressionRatio)) {
+      fail(fmt::format(
+          "dataset {}: {} entries need {} bytes, the file stores {} (truncated or corrupt file)",
+          name, elements, needed, stored));
+    }
   }
 
   std::vector<hsize_t> dims(const H5Object& set, const char* name) const {
@@ -393,16 +438,11 @@ class FrameReader {
     }
   }
 
-  void doubles(const char* name, const std::vector<hsize_t>& shape, double* data) const {
-    const H5Object set = dataset(name, H5T_FLOAT, "float64 values", shape);
-    hsize_t elements = 1;
-    for (const hsize_t dim : shape) elements *= dim;
-    read(set, name, H5T_NATIVE_DOUBLE, data, elements);
-  }
-
+  // The datasets are opened and checked (dataset()) before their memory is allocated.
   std::vector<double> doubles(const char* name, hsize_t length) const {
+    const H5Object set = dataset(name, H5T_FLOAT, "float64 values", {length});
     std::vector<double> values(length);
-    doubles(name, {length}, values.data());
+    read(set, name, H5T_NATIVE_DOUBLE, values.data(), length);
     return values;
   }
 
@@ -447,10 +487,12 @@ class FrameReader {
 
     const hsize_t n = length("particles/radius");
     Packing& packing = frame.packing;
+    const H5Object position =
+        dataset("particles/position", H5T_FLOAT, "float64 values", std::vector<hsize_t>{n, 3});
     packing.positions.resize(3, static_cast<Eigen::Index>(n));
-    doubles("particles/position", {n, 3}, packing.positions.data());
-    packing.radii.resize(static_cast<Eigen::Index>(n));
-    doubles("particles/radius", {n}, packing.radii.data());
+    read(position, "particles/position", H5T_NATIVE_DOUBLE, packing.positions.data(), 3 * n);
+    const std::vector<double> radii = doubles("particles/radius", n);
+    packing.radii = Eigen::Map<const Eigen::VectorXd>(radii.data(), static_cast<Eigen::Index>(n));
     packing.material = ints("particles/material", n);
 
     const hsize_t m = length("contacts/i");
@@ -477,18 +519,13 @@ void write_frame(const std::filesystem::path& file, const Frame& frame) {
   if (const std::string problem = frame_problem(frame); !problem.empty()) {
     throw std::invalid_argument("write_frame: " + file.string() + ": " + problem);
   }
-  const std::filesystem::path temporary = detail::temporary_path(file);
+  std::string bytes;
   {
     const detail::Hdf5Session session;
-    try {
-      FrameWriter(temporary).write(frame);
-    } catch (...) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw;
-    }
+    bytes = FrameWriter(file).image(frame);
   }
-  detail::commit_temporary(temporary, file);
+  // FILE.tmp, fsync, rename; FILE.tmp is removed when the file system refuses.
+  detail::write_file_atomically(file, bytes);
 }
 
 Frame read_frame(const std::filesystem::path& file) {

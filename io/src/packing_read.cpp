@@ -240,7 +240,9 @@ PackingFile read_dump(const std::vector<TextLine>& all_lines, const std::string&
       const DumpColumns columns = parse_atoms_header(item.substr(5), where);
       std::vector<Row> rows;
       const std::int64_t expected = atom_count;
-      rows.reserve(static_cast<std::size_t>(expected));
+      // NUMBER OF ATOMS is untrusted: reserve no more than the lines left could hold.
+      rows.reserve(static_cast<std::size_t>(
+          std::min<std::int64_t>(expected, static_cast<std::int64_t>(lines.size() - k))));
       for (std::int64_t atom = 0; atom < expected; ++atom) {
         if (k >= lines.size() || trim(lines[k]->text).starts_with("ITEM:")) {
           const int at = k < lines.size() ? lines[k]->number : lines.back()->number;

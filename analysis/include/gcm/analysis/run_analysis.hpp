@@ -1,0 +1,110 @@
+#pragma once
+// A whole run: per-frame statistics computed in parallel (frames read once each, through
+// a loader the caller supplies, so that analysis does not depend on io), then the
+// paper's laws over the jammed frames.
+//
+//   std::vector<RunAnalysis> runs;
+//   runs.push_back(analyze_run(info, frame_count, [&](int k) { return load(k); }, options));
+//   fit_all_laws(runs, options);  // Hertz runs first; nonlocal runs hold their K_H, beta_H
+//
+// Unconverged frames are analysed, flagged and excluded from every fit.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gcm/analysis/frame_analysis.hpp"
+#include "gcm/analysis/jamming.hpp"
+#include "gcm/analysis/options.hpp"
+#include "gcm/core/frame.hpp"
+#include "gcm/core/material.hpp"
+#include "gcm/fitting/fit_result.hpp"
+
+namespace gcm::analysis {
+
+/// Why a run is in the analysis.
+enum class RunRole {
+  analysed,         ///< given as RUN_DIR
+  hertz_reference,  ///< given as --hertz-reference only: supplies K_H, beta_H
+};
+std::string to_string(RunRole role);
+
+/// What the caller knows about a run besides its frames (from its run.json).
+struct RunInfo {
+  std::string path{};                 ///< as given on the command line
+  std::string law{};                  ///< "hertz" or "nonlocal"
+  std::vector<Material> materials{};  ///< indexed by the frames' material indices
+  std::string status{};               ///< "running", "complete" or "failed"
+  std::string message{};              ///< why it failed
+  RunRole role = RunRole::analysed;
+};
+
+/// The laws of one run.
+struct RunLaws {
+  JammedWindow jammed{};
+  fitting::FitResult coordination{};
+  fitting::FitResult neighbours{};
+  fitting::FitResult pressure_punch{};
+  fitting::FitResult pressure_wall{};
+  fitting::FitResult alpha_pp{};
+  /// Path of the Hertz run whose K_H and beta_H the nonlocal pressure fits held; empty if
+  /// none (Hertz runs, or no reference of the same nu).
+  std::string hertz_reference{};
+};
+
+struct RunAnalysis {
+  RunInfo info{};
+  std::vector<FrameAnalysis> frames{};  ///< in the loader's order (the run's step order)
+  /// Particle-number means over the first frame's materials: E (Pa), nu, E/(1 - nu^2) (Pa)
+  /// and the paper's eq. 4 estimate K_H = E / (2 pi (1 - nu^2)) (Pa).
+  double young_modulus = 0.0;
+  double poisson_ratio = 0.0;
+  double plane_strain_modulus = 0.0;
+  double hertz_stiffness_estimate = 0.0;
+  RunLaws laws{};
+  double seconds = 0.0;  ///< wall time of the per-frame statistics
+
+  int unconverged_frames() const;
+};
+
+/// Reported after each analysed frame, in completion order, never concurrently.
+struct FrameProgress {
+  int done = 0;
+  int total = 0;
+  int step = 0;
+  double relative_density = 0.0;
+  double residual = 0.0;
+  bool converged = false;
+  double elapsed_seconds = 0.0;
+};
+
+/// Loads frame k (0 <= k < frame_count) of the run. May throw (bad input): the first
+/// exception stops the analysis and is rethrown by analyze_run. Called from worker
+/// threads, at most once per k.
+using FrameLoader = std::function<Frame(int index)>;
+
+/// Loads and analyses frame 0 ... frame_count - 1 on options.threads workers (0 = all
+/// cores). Throws std::invalid_argument for invalid options, a frame whose material index
+/// has no entry in info.materials, and whatever the loader throws.
+RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
+                        const AnalysisOptions& options,
+                        const std::function<void(const FrameProgress&)>& progress = {});
+
+/// The laws of one run; `hertz_reference` (or nullptr) supplies K_H and beta_H for the
+/// pressure fits of a nonlocal run.
+void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference, const AnalysisOptions& options);
+
+/// The Hertz run that should supply K_H, beta_H for `run`: among `runs`, a Hertz run with
+/// the same Poisson ratio (within 1e-9), preferring role hertz_reference; nullptr if none
+/// or if `run` is itself a Hertz run.
+const RunAnalysis* find_hertz_reference(const std::vector<RunAnalysis>& runs,
+                                        const RunAnalysis& run);
+
+/// fit_laws for every run: Hertz runs first, then the others with find_hertz_reference.
+void fit_all_laws(std::vector<RunAnalysis>& runs, const AnalysisOptions& options);
+
+/// Up to `count` frame indices spread evenly over the jammed window (its ends included), or
+/// over the converged frames when nothing is jammed: the densities at which the report
+/// shows distributions and sensitivities (the paper shows four). count >= 2.
+std::vector<int> representative_frames(const RunAnalysis& run, int count = 4);
+
+}  // namespace gcm::analysis

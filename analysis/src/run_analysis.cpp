@@ -1,0 +1,273 @@
+#include "gcm/analysis/run_analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include "gcm/analysis/laws.hpp"
+
+namespace gcm::analysis {
+namespace {
+
+using fitting::FitResult;
+using fitting::FitStatus;
+
+FitResult needs(const std::string& model, const std::string& what, const FitResult& source) {
+  FitResult result;
+  result.status = FitStatus::invalid_input;
+  result.model = model;
+  result.message = fmt::format("needs {} from the coordination fit, whose status is {}", what,
+                               fitting::to_string(source.status));
+  return result;
+}
+
+// Particle-number means of the material constants over the first frame (a run without
+// frames: the plain mean over its materials).
+void material_means(RunAnalysis& run) {
+  const std::vector<int> counts = run.frames.empty()
+                                      ? std::vector<int>(run.info.materials.size(), 1)
+                                      : run.frames.front().material_counts;
+  double total = 0.0, e = 0.0, nu = 0.0, plane = 0.0;
+  for (std::size_t m = 0; m < counts.size(); ++m) {
+    if (counts[m] == 0) continue;
+    const Material& material = run.info.materials[m];
+    total += counts[m];
+    e += counts[m] * material.young_modulus;
+    nu += counts[m] * material.poisson_ratio;
+    plane += counts[m] * material.plane_strain_modulus();
+  }
+  if (total == 0.0) return;
+  run.young_modulus = e / total;
+  run.poisson_ratio = nu / total;
+  run.plane_strain_modulus = plane / total;
+  run.hertz_stiffness_estimate = run.plane_strain_modulus / (2.0 * std::numbers::pi);
+}
+
+}  // namespace
+
+std::string to_string(RunRole role) {
+  return role == RunRole::analysed ? "analysed" : "hertz_reference";
+}
+
+int RunAnalysis::unconverged_frames() const {
+  return static_cast<int>(std::count_if(frames.begin(), frames.end(),
+                                        [](const FrameAnalysis& f) { return !f.converged; }));
+}
+
+RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
+                        const AnalysisOptions& options,
+                        const std::function<void(const FrameProgress&)>& progress) {
+  if (std::string bad = options.validate(); !bad.empty()) {
+    throw std::invalid_argument(fmt::format("analysis options: {}", bad));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  RunAnalysis run;
+  run.info = std::move(info);
+  run.frames.resize(static_cast<std::size_t>(std::max(frame_count, 0)));
+
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers =
+      std::clamp(options.threads == 0 ? hardware : options.threads, 1, std::max(frame_count, 1));
+  std::atomic<int> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;  // guards error, done and the progress callback
+  std::exception_ptr error;
+  int done = 0;
+  const std::size_t materials = run.info.materials.size();
+  auto work = [&] {
+    while (!stop.load()) {
+      const int k = next.fetch_add(1);
+      if (k >= frame_count) return;
+      try {
+        const Frame frame = load(k);
+        FrameAnalysis a = analyze_frame(frame, options);
+        if (a.material_counts.size() > materials) {
+          throw std::invalid_argument(
+              fmt::format("frame step {}: material index {} has no material in the run ({} listed)",
+                          a.step, a.material_counts.size() - 1, materials));
+        }
+        run.frames[static_cast<std::size_t>(k)] = std::move(a);
+        const std::lock_guard lock(mutex);
+        ++done;
+        if (progress) {
+          const FrameAnalysis& f = run.frames[static_cast<std::size_t>(k)];
+          progress({.done = done,
+                    .total = frame_count,
+                    .step = f.step,
+                    .relative_density = f.relative_density,
+                    .residual = f.residual,
+                    .converged = f.converged,
+                    .elapsed_seconds =
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                            .count()});
+        }
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+        return;
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+  }
+  if (error) std::rethrow_exception(error);
+  material_means(run);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference,
+              const AnalysisOptions& options) {
+  RunLaws& laws = run.laws;
+  laws = RunLaws{};
+  std::vector<double> density, punch;
+  std::vector<char> usable;
+  for (const FrameAnalysis& f : run.frames) {
+    density.push_back(f.relative_density);
+    punch.push_back(f.pressure.punch);
+    usable.push_back(f.converged && std::isfinite(f.coordination.mean) ? 1 : 0);
+  }
+  laws.jammed =
+      select_jammed(density, punch, usable, options.jamming_pressure * run.plane_strain_modulus);
+  const std::vector<int>& window = laws.jammed.frames;
+  auto frame = [&](int k) -> const FrameAnalysis& {
+    return run.frames[static_cast<std::size_t>(k)];
+  };
+
+  std::vector<double> rho, z;
+  for (int k : window) {
+    rho.push_back(frame(k).relative_density);
+    z.push_back(frame(k).coordination.mean);
+  }
+  laws.coordination = fit_coordination_law(rho, z, {.floor = laws.jammed.last_unjammed_density});
+  const std::string punch_model =
+      run.info.law == "hertz" ? "sigma = K_H (rho - rho_c)^beta_H"
+                              : "sigma = K_H (rho - rho_c)^beta_H + K_NL (rho - rho_c)^beta_NL";
+  if (!laws.coordination.ok()) {
+    laws.neighbours = needs("N - N_c = N_0 (Z - Z_c)^epsilon", "Z_c", laws.coordination);
+    laws.pressure_punch = needs(punch_model, "rho_c", laws.coordination);
+    laws.pressure_wall = needs(punch_model, "rho_c", laws.coordination);
+    laws.alpha_pp = needs("alpha_PP - 1 = A (rho - rho_c)^kappa", "rho_c", laws.coordination);
+    return;
+  }
+  const double rho_c = laws.coordination.value("rho_c");
+  const double z_c = laws.coordination.value("Z_c");
+
+  std::vector<double> zn, n;
+  int outside = 0;
+  for (int k : window) {
+    const FrameAnalysis& f = frame(k);
+    if (!f.binomial.valid) continue;
+    if (!(f.coordination.mean > z_c)) {
+      ++outside;
+      continue;
+    }
+    zn.push_back(f.coordination.mean);
+    n.push_back(f.binomial.mean_neighbours);
+  }
+  laws.neighbours = fit_neighbour_law(zn, n, z_c);
+  if (outside > 0) {
+    laws.neighbours.message += fmt::format(
+        "; {} jammed frame(s) with Z <= Z_c left out (outside the law's domain)", outside);
+  }
+
+  std::vector<double> rho_p, sigma_punch, sigma_wall;
+  for (int k : window) {
+    const FrameAnalysis& f = frame(k);
+    if (!(f.relative_density > rho_c)) continue;
+    rho_p.push_back(f.relative_density);
+    sigma_punch.push_back(f.pressure.punch);
+    sigma_wall.push_back(f.pressure.die_wall);
+  }
+  if (run.info.law == "hertz") {
+    laws.pressure_punch = fit_hertz_pressure(rho_p, sigma_punch, rho_c);
+    laws.pressure_wall = fit_hertz_pressure(rho_p, sigma_wall, rho_c);
+  } else {
+    auto term = [&](const FitResult RunLaws::*which) -> std::optional<HertzTerm> {
+      if (hertz_reference == nullptr) return std::nullopt;
+      const FitResult& r = hertz_reference->laws.*which;
+      if (!r.ok()) return std::nullopt;
+      return HertzTerm{.k_h = r.value("K_H"), .beta_h = r.value("beta_H")};
+    };
+    const std::optional<HertzTerm> punch_term = term(&RunLaws::pressure_punch);
+    const std::optional<HertzTerm> wall_term = term(&RunLaws::pressure_wall);
+    laws.pressure_punch = fit_nonlocal_pressure(rho_p, sigma_punch, rho_c, punch_term);
+    laws.pressure_wall = fit_nonlocal_pressure(rho_p, sigma_wall, rho_c, wall_term);
+    if (hertz_reference != nullptr) {
+      laws.hertz_reference = hertz_reference->info.path;
+      for (auto [fit, held] : {std::pair{&laws.pressure_punch, punch_term.has_value()},
+                               std::pair{&laws.pressure_wall, wall_term.has_value()}}) {
+        fit->message +=
+            held ? fmt::format("; K_H, beta_H held from the Hertz run {}", laws.hertz_reference)
+                 : fmt::format("; the Hertz run {} has no converged fit of this pressure",
+                               laws.hertz_reference);
+      }
+    }
+  }
+
+  std::vector<double> rho_a, alpha;
+  for (int k : window) {
+    const FrameAnalysis& f = frame(k);
+    if (!f.pp.force_fit.likelihood.ok() || !(f.relative_density > rho_c)) continue;
+    rho_a.push_back(f.relative_density);
+    alpha.push_back(f.pp.force_fit.likelihood.value("alpha"));
+  }
+  laws.alpha_pp = fit_alpha_law(rho_a, alpha, rho_c);
+}
+
+const RunAnalysis* find_hertz_reference(const std::vector<RunAnalysis>& runs,
+                                        const RunAnalysis& run) {
+  if (run.info.law == "hertz") return nullptr;
+  const RunAnalysis* found = nullptr;
+  for (const RunAnalysis& candidate : runs) {
+    if (&candidate == &run || candidate.info.law != "hertz" ||
+        std::abs(candidate.poisson_ratio - run.poisson_ratio) > 1e-9) {
+      continue;
+    }
+    if (found == nullptr || (candidate.info.role == RunRole::hertz_reference &&
+                             found->info.role != RunRole::hertz_reference)) {
+      found = &candidate;
+    }
+  }
+  return found;
+}
+
+std::vector<int> representative_frames(const RunAnalysis& run, int count) {
+  std::vector<int> pool = run.laws.jammed.frames;
+  if (pool.empty()) {
+    for (std::size_t k = 0; k < run.frames.size(); ++k) {
+      if (run.frames[k].converged) pool.push_back(static_cast<int>(k));
+    }
+  }
+  if (pool.size() <= static_cast<std::size_t>(count)) return pool;
+  std::vector<int> chosen;
+  const auto last = pool.size() - 1;
+  for (int q = 0; q < count; ++q) {
+    chosen.push_back(
+        pool[static_cast<std::size_t>(q) * last / static_cast<std::size_t>(count - 1)]);
+  }
+  return chosen;
+}
+
+void fit_all_laws(std::vector<RunAnalysis>& runs, const AnalysisOptions& options) {
+  for (RunAnalysis& run : runs) {
+    if (run.info.law == "hertz") fit_laws(run, nullptr, options);
+  }
+  for (RunAnalysis& run : runs) {
+    if (run.info.law != "hertz") fit_laws(run, find_hertz_reference(runs, run), options);
+  }
+}
+
+}  // namespace gcm::analysis
