@@ -14,9 +14,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Newton steps in a row that were rejected or cut by the trust region before a
+// Newton steps in a row that were rejected or capped by the trust region before a
 // relaxation phase starts.
 constexpr int kStallSteps = 5;
+
+// The Newton model: the exact stiffness on the load-bearing backbone, the convex one
+// at particles with fewer than four contacts (see Stiffness::backbone). The exact
+// model everywhere stops CG at the first unstable particle; the convex one everywhere
+// converges only linearly on jammed packings (rate 0.94 per step measured on the
+// example bed at rho 0.63), because the geometric term softens their low modes.
+constexpr Stiffness kModel = Stiffness::backbone;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -65,24 +72,21 @@ void apply_blocks(const std::vector<Eigen::Matrix3d>& blocks, const Eigen::Vecto
   }
 }
 
-// tau >= 0 with |s + tau p| = radius.
-double to_boundary(const Eigen::VectorXd& s, const Eigen::VectorXd& p, double radius) {
-  const double pp = detail::dot(p, p);
-  const double sp = detail::dot(s, p);
-  const double ss = detail::dot(s, s);
-  return (-sp + std::sqrt(std::max(0.0, sp * sp + pp * (radius * radius - ss)))) / pp;
-}
-
 struct CgResult {
   Eigen::VectorXd step;
   int iterations = 0;
-  bool interior = false;  // converged inside the trust region: a true Newton step
+  bool converged = false;  // reached the linear tolerance: an inexact Newton step
+  bool steepest = false;   // negative curvature at once: the preconditioned gradient
 };
 
-// Steihaug-Toint truncated PCG for H s = rhs inside |s| <= radius.
-CgResult steihaug(const ContactNetwork& network, const Mechanics& mechanics,
-                  const Eigen::VectorXd& rhs, double radius, double relative_tolerance,
-                  int max_iterations) {
+// Truncated preconditioned CG for H s = rhs (block Jacobi). On negative curvature
+// it returns the iterate so far, which already decreases the model more than the
+// Cauchy point; following an unstable mode instead (a particle sliding off a single
+// contact) mostly walks particles into their neighbours. Negative curvature at the
+// first iteration leaves the preconditioned gradient, a descent direction to be
+// scaled by the caller.
+CgResult truncated_cg(const ContactNetwork& network, const Mechanics& mechanics,
+                      const Eigen::VectorXd& rhs, double relative_tolerance, int max_iterations) {
   const auto preconditioner = block_jacobi(network, mechanics);
   CgResult result;
   Eigen::VectorXd& s = result.step;
@@ -97,19 +101,17 @@ CgResult steihaug(const ContactNetwork& network, const Mechanics& mechanics,
     apply_hessian(network, mechanics, p, hp);
     const double curvature = detail::dot(p, hp);
     if (curvature <= 0.0) {
-      s += to_boundary(s, p, radius) * p;  // negative curvature: go to the boundary
+      if (k == 0) {
+        s = p;
+        result.steepest = true;
+      }
       return result;
     }
     const double alpha = rz / curvature;
-    Eigen::VectorXd next = s + alpha * p;
-    if (detail::dot(next, next) >= radius * radius) {
-      s += to_boundary(s, p, radius) * p;
-      return result;
-    }
-    s.swap(next);
+    s += alpha * p;
     r -= alpha * hp;
     if (std::sqrt(detail::dot(r, r)) <= target) {
-      result.interior = true;
+      result.converged = true;
       return result;
     }
     apply_blocks(preconditioner, r, z);
@@ -118,6 +120,47 @@ CgResult steihaug(const ContactNetwork& network, const Mechanics& mechanics,
     rz = rz_next;
   }
   return result;
+}
+
+// Largest displacement of a particle in a step (3N vector, particle-major), m.
+double largest_move(const Eigen::VectorXd& step) {
+  double largest = 0.0;
+  for (Eigen::Index p = 0; p < step.size() / 3; ++p) {
+    largest = std::max(largest, step.segment<3>(3 * p).norm());
+  }
+  return largest;
+}
+
+// Shortens the displacement of every particle that moves more than `cap`; true if any.
+bool cap_moves(Eigen::VectorXd& step, double cap) {
+  bool capped = false;
+  for (Eigen::Index p = 0; p < step.size() / 3; ++p) {
+    const double move = step.segment<3>(3 * p).norm();
+    if (move > cap) {
+      step.segment<3>(3 * p) *= cap / move;
+      capped = true;
+    }
+  }
+  return capped;
+}
+
+// Sum of dP/d(delta) over the contacts of each particle, three entries per particle,
+// floored at 1e-3 of the mean over loaded particles: the masses of the relaxation.
+Eigen::VectorXd local_stiffness(const ContactNetwork& network, const Mechanics& mechanics) {
+  const int particles = network.particle_count();
+  Eigen::VectorXd stiffness(3 * particles);
+  double sum = 0.0;
+  int loaded = 0;
+  for (int p = 0; p < particles; ++p) {
+    double k = 0.0;
+    for (int c : network.contacts_of(p)) k += mechanics.slope[c];
+    stiffness.segment<3>(3 * p).setConstant(k);
+    if (k > 0.0) {
+      sum += k;
+      ++loaded;
+    }
+  }
+  return stiffness.cwiseMax(loaded > 0 ? 1e-3 * sum / loaded : 1.0);
 }
 
 // Brings the network to the state's positions, rebuilding (and carrying gNL) when needed.
@@ -217,37 +260,26 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     measure();
     return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
   }
-  evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
+  evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
   measure();
   summary.initial_residual = summary.residual;
   const double initial_force = std::max(summary.max_net_force, 1e-300);
 
   // FIRE relaxation (Bitzek et al. 2006, with the FIRE 2.0 corrections of Guenole et
   // al. 2020) for the stretches where Newton's quadratic model fails because contacts
-  // open and close within a step. The mass of a particle is its own stiffness (trace
-  // of its Hessian block / 3), so the time step is dimensionless and about 0.1 of the
-  // stiffest local period whatever the units and loads.
+  // open and close within a step. The mass of a particle is its own stiffness, so the
+  // time step is dimensionless, a fraction of the local period whatever the units
+  // and loads. Masses grow at once when a contact closes (stability) and are
+  // re-estimated at every restart, so that they follow the stiffness down as the
+  // overlaps relax (Hertz: sqrt(delta)); frozen masses slowed the last decades of
+  // near-jamming relaxations by the square root of the stiffness ratio.
   int relaxation_budget = options.relaxation_iterations;
   // Each phase aims 10x lower than the last: if Newton keeps stalling, FIRE alone
   // finishes the solve.
   double relaxation_target = options.relaxation_target;
   auto relax = [&]() -> bool {
     const int particles = state.network.particle_count();
-    const std::vector<Eigen::Matrix3d> diagonal =
-        hessian_diagonal_blocks(state.network, state.mechanics);
-    Eigen::VectorXd mass(3 * particles);
-    double mass_sum = 0.0;
-    int massive = 0;
-    for (int p = 0; p < particles; ++p) {
-      const double m = diagonal[p].trace() / 3.0;
-      mass.segment<3>(3 * p).setConstant(m);
-      if (m > 0.0) {
-        mass_sum += m;
-        ++massive;
-      }
-    }
-    const double mass_floor = massive > 0 ? 1e-3 * mass_sum / massive : 1.0;
-    mass = mass.cwiseMax(mass_floor);
+    Eigen::VectorXd mass = local_stiffness(state.network, state.mechanics);
     constexpr double kStep = 0.1, kMaxStep = 0.5, kMinStep = 0.005, kAlpha = 0.25;
     constexpr int kDelay = 20;
     double dt = kStep, alpha = kAlpha;
@@ -266,6 +298,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         }
       } else {
         positive = 0;
+        mass = local_stiffness(state.network, state.mechanics);
         dt = std::max(0.5 * dt, kMinStep);
         alpha = kAlpha;
         x() -= 0.5 * dt * velocity;
@@ -284,13 +317,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       if (!solve_nonlocal().converged) return false;
       evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
       measure();
-      // A contact that closes makes its particles stiffer than their mass assumed:
-      // masses only grow, which keeps the explicit integration stable.
-      for (int p = 0; p < particles; ++p) {
-        double stiffness = 0.0;
-        for (int c : state.network.contacts_of(p)) stiffness += state.mechanics.slope[c];
-        if (stiffness > mass[3 * p]) mass.segment<3>(3 * p).setConstant(stiffness);
-      }
+      mass = mass.cwiseMax(local_stiffness(state.network, state.mechanics));
       if (!std::isfinite(summary.max_net_force)) return false;
       if (summary.max_net_force <=
           std::max(summary.force_threshold, relaxation_target * summary.mean_contact_force)) {
@@ -298,14 +325,16 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       }
     }
     relaxation_target *= 0.1;
-    evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
+    evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
     measure();
     return true;
   };
 
   Mechanics trial;
   Eigen::Matrix3Xd trial_positions;
-  int rejected_in_a_row = 0;
+  Eigen::VectorXd hs;
+  std::vector<double> nonlocal_before;
+  int stalled = 0;
   for (;;) {
     if (!std::isfinite(summary.max_net_force) || !state.positions.allFinite()) {
       return finish(Termination::non_finite, "NaN or Inf in the positions or forces");
@@ -329,22 +358,44 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     const double forcing =
         std::min(options.linear_tolerance, std::sqrt(summary.max_net_force / initial_force));
     const auto t0 = Clock::now();
-    const CgResult cg = steihaug(state.network, state.mechanics, force, trust,
-                                 std::max(forcing, 1e-12), options.max_linear_iterations);
+    const CgResult cg = truncated_cg(state.network, state.mechanics, force,
+                                     std::max(forcing, 1e-12), options.max_linear_iterations);
     summary.seconds_linear += seconds_since(t0);
     summary.linear_iterations += cg.iterations;
-    const Eigen::VectorXd& step = cg.step;
-    Eigen::VectorXd hs;
+
+    // The trust region bounds the displacement of each particle, not the norm of the
+    // whole step: a 2-norm radius shrinks every particle's share as 1/sqrt(N), and the
+    // moves that break the model are those of single soft particles running into
+    // neighbours the model does not know. The steepest-descent direction is scaled
+    // as a whole; a Newton step has its large moves shortened one by one, unless that
+    // spoils the descent.
+    Eigen::VectorXd step = cg.step;
+    const double unscaled_move = largest_move(step);
+    bool capped = false;
+    auto scale_to_trust = [&]() {
+      step = cg.step * (trust / unscaled_move);
+      capped = true;
+    };
+    if (cg.steepest && unscaled_move > 0.0) {
+      scale_to_trust();
+    } else {
+      capped = cap_moves(step, trust);
+    }
     apply_hessian(state.network, state.mechanics, step, hs);
-    const double predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
-    const double step_norm = std::sqrt(detail::dot(step, step));
+    double predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
+    if (capped && !(predicted > 0.0) && unscaled_move > 0.0) {
+      scale_to_trust();
+      apply_hessian(state.network, state.mechanics, step, hs);
+      predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
+    }
+    const double move = largest_move(step);
 
     // Trial point at frozen gNL.
     trial_positions = state.positions;
     Eigen::Map<Eigen::VectorXd>(trial_positions.data(), trial_positions.size()) += step;
     std::swap(state.positions, trial_positions);
     refresh_network(state, summary);
-    evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, trial);
+    evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, trial);
     const double energy_now = state.mechanics.energy;
     double actual = energy_now - trial.energy;
     // Near convergence the energy difference drowns in round-off: use the
@@ -355,37 +406,55 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     const double ratio = predicted > 0.0 ? actual / predicted : -1.0;
 
     if (ratio < 0.25) {
-      trust = 0.25 * step_norm;
-    } else if (ratio > 0.75 && step_norm >= 0.99 * trust) {
+      trust = 0.25 * move;
+    } else if (ratio > 0.75 && capped) {
       trust = std::min(2.0 * trust, max_trust);
     }
-    if (ratio > 1e-4 && std::isfinite(trial.energy)) {
-      // Steps cut by the trust region, one after another, mean Newton is far from its
-      // quadratic regime: count them like rejections.
-      rejected_in_a_row = cg.interior ? 0 : rejected_in_a_row + 1;
+    bool accepted = ratio > 1e-4 && std::isfinite(trial.energy);
+    if (accepted) {
+      const double force_before = std::sqrt(detail::dot(force, force));
+      const double force_trial =
+          std::sqrt(detail::dot(flat(trial.net_force), flat(trial.net_force)));
+      nonlocal_before = state.nonlocal;
       std::swap(state.mechanics, trial);
       if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
         measure();
         return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
       }
-      evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
-      measure();
-    } else {
+      evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+      const Eigen::VectorXd refreshed = flat(state.mechanics.net_force);
+      const double force_after = std::sqrt(detail::dot(refreshed, refreshed));
+      // The step is taken at frozen gNL; when refreshing gNL undoes more than the step
+      // gained, the staggered iteration is overshooting (its Jacobian lacks dgNL/dx):
+      // the step is rejected like one the energy refused. Never for Hertz, whose
+      // refresh changes nothing.
+      if (force_after > force_before && force_after > force_trial) {
+        accepted = false;
+        trust = std::min(trust, 0.25 * move);
+        state.nonlocal.swap(nonlocal_before);
+      } else {
+        // Capped steps, one after another, mean Newton is far from its quadratic
+        // regime: count them like rejections.
+        stalled = capped ? stalled + 1 : 0;
+        measure();
+      }
+    }
+    if (!accepted) {
       ++summary.rejected_steps;
       std::swap(state.positions, trial_positions);
       refresh_network(state, summary);
       // The trial may have rebuilt the network: re-evaluate at the restored positions.
-      evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, state.mechanics);
-      ++rejected_in_a_row;
+      evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+      ++stalled;
     }
-    if (rejected_in_a_row >= kStallSteps && relaxation_budget > 0) {
+    if (stalled >= kStallSteps && relaxation_budget > 0) {
       ++summary.relaxation_phases;
       if (!relax()) {
         return finish(std::isfinite(summary.max_net_force) ? Termination::no_nonlocal_equilibrium
                                                            : Termination::non_finite,
                       "relaxation failed: no nonlocal equilibrium or non-finite forces");
       }
-      rejected_in_a_row = 0;
+      stalled = 0;
       trust = options.trust_radius * radius;
     } else if (trust < 1e-12 * radius) {
       return finish(Termination::trust_region_collapsed,

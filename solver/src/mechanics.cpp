@@ -25,10 +25,26 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
 #pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
   for (int c = 0; c < contacts; ++c) {
     const double delta = network.gap[c] + nonlocal[c];
-    const double p = hertz_force(network.hertz[c], delta);
-    const double slope = hertz_force_derivative(network.hertz[c], delta);
-    mechanics.force[c] = p;
-    mechanics.slope[c] = slope;
+    mechanics.force[c] = hertz_force(network.hertz[c], delta);
+    mechanics.slope[c] = hertz_force_derivative(network.hertz[c], delta);
+  }
+  // A frictionless sphere with fewer than four contacts cannot carry load in stable
+  // equilibrium: the backbone model keeps the geometric term only between spheres
+  // that can.
+  std::vector<int> active_count;
+  if (stiffness == Stiffness::backbone) {
+    active_count.assign(particles, 0);
+    for (int c = 0; c < contacts; ++c) {
+      if (mechanics.force[c] > 0.0) {
+        ++active_count[network.first[c]];
+        if (!is_wall(network.second[c])) ++active_count[network.second[c]];
+      }
+    }
+  }
+#pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
+  for (int c = 0; c < contacts; ++c) {
+    const double p = mechanics.force[c];
+    const double slope = mechanics.slope[c];
     if (!with_stiffness) continue;
     const Eigen::Vector3d& n = network.normal[c];
     const Eigen::Matrix3d nn = n * n.transpose();
@@ -47,7 +63,9 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
       }
       default:
         block = slope * nn;
-        if (stiffness == Stiffness::exact) {
+        if (stiffness == Stiffness::exact ||
+            (stiffness == Stiffness::backbone && active_count[network.first[c]] >= 4 &&
+             active_count[network.second[c]] >= 4)) {
           block -= (p / network.distance[c]) * (Eigen::Matrix3d::Identity() - nn);
         }
     }

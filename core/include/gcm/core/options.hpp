@@ -45,7 +45,8 @@ struct EquilibriumOptions {
   double linear_tolerance = 1e-2;
   /// Conjugate-gradient iterations per Newton step. >= 1
   int max_linear_iterations = 5000;
-  /// Initial and largest trust radius, in mean radii. (0, 1]
+  /// Initial trust radius: the largest displacement of any one particle in a Newton
+  /// step, in mean radii; it adapts up to 1 mean radius. (0, 1]
   double trust_radius = 0.05;
   /// Extra distance, in radii, beyond the contact cut-off for the neighbour list; the list
   /// is rebuilt when a particle moved more than half of it. (0, 2]

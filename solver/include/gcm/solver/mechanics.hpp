@@ -19,10 +19,14 @@ namespace gcm::solver {
 /// with P' = (3/2) n_H delta^(1/2). The force Jacobian of PHYSICS.md is K = dF/dx = -H.
 ///
 /// The pair's geometric term -(P/r)(I - n n^T) makes H indefinite (a compressed chain
-/// buckles); it is smaller than the normal term by delta/r. `Stiffness::convex` drops
-/// it, giving a positive semi-definite model for Newton steps (Gauss-Newton-like; the
-/// trust region accounts for the difference), `Stiffness::exact` keeps it.
-enum class Stiffness { none, exact, convex };
+/// buckles); it is smaller than the normal term by delta/r. `Stiffness::exact` keeps
+/// it; `Stiffness::convex` drops it (positive semi-definite, Gauss-Newton-like);
+/// `Stiffness::backbone` keeps it only for pairs whose particles both have at least
+/// four active contacts (walls included). A frictionless sphere with fewer cannot
+/// carry load in stable equilibrium, so its geometric term only describes how it
+/// slides off; on the backbone, the term is what sets the soft modes of a jammed
+/// packing, and Newton converges quadratically only with it.
+enum class Stiffness { none, exact, convex, backbone };
 struct Mechanics {
   std::vector<double> force;           ///< P per contact, N
   std::vector<double> slope;           ///< dP/d(delta) per contact, N/m
