@@ -18,6 +18,7 @@ add_subdirectory(fitting)
 add_subdirectory(solver)
 add_subdirectory(io)
 add_subdirectory(apps)
+add_subdirectory(integration)
 
 # find_package(gcm) from an installed tree (after the build: install needs every target).
 add_test(NAME gcm_consumer.FindPackageAndLinkSolver
