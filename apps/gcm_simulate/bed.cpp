@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "gcm/core/error.hpp"
 #include "gcm/io/packing_io.hpp"
@@ -19,26 +18,10 @@ std::vector<Material> materials_of(const SimulationConfig& config) {
   return materials;
 }
 
-// Material indices by number fraction: counts rounded so they sum to N, then shuffled
-// with the bed's seed (std::shuffle's result is implementation-defined, so a
-// Fisher-Yates on raw 64-bit draws keeps beds identical across compilers).
-std::vector<int> assign_materials(const SimulationConfig& config, int count) {
-  std::vector<int> material;
-  const auto& entries = config.particles.materials;
-  double cumulative = 0.0;
-  int assigned = 0;
-  for (std::size_t m = 0; m < entries.size(); ++m) {
-    cumulative += entries[m].fraction;
-    const int until =
-        m + 1 == entries.size() ? count : static_cast<int>(std::lround(cumulative * count));
-    for (; assigned < until; ++assigned) material.push_back(static_cast<int>(m));
-  }
-  std::mt19937_64 random(config.bed.seed ^ 0x9E3779B97F4A7C15ull);
-  for (int k = count - 1; k > 0; --k) {
-    const auto pick = static_cast<int>(random() % static_cast<std::uint64_t>(k + 1));
-    std::swap(material[k], material[pick]);
-  }
-  return material;
+std::vector<double> material_fractions(const SimulationConfig& config) {
+  std::vector<double> fractions;
+  for (const auto& entry : config.particles.materials) fractions.push_back(entry.fraction);
+  return fractions;
 }
 
 Die die_of_bed(const Packing& packing, double die_radius, const BedConfig& bed) {
@@ -75,10 +58,12 @@ Bed make_bed(const SimulationConfig& config) {
     bed.summary = fmt::format("imported {} spheres from {}", bed.packing.size(), source);
     return bed;
   }
+  // Radii and materials from their own streams of the bed's seed (solver::draw_radii,
+  // draw_materials): the same seed gives the same bed in gcm-deposit.
   const int count = config.particles.count;
-  bed.packing.radii = Eigen::VectorXd::Constant(count, config.particles.radius);
+  bed.packing.radii = solver::draw_radii(config.particles.radius, count, config.bed.seed);
   bed.packing.materials = materials_of(config);
-  bed.packing.material = assign_materials(config, count);
+  bed.packing.material = solver::draw_materials(material_fractions(config), count, config.bed.seed);
   solver::DepositionOptions options;
   options.die_radius = die_radius;
   options.seed = config.bed.seed;
@@ -86,8 +71,11 @@ Bed make_bed(const SimulationConfig& config) {
       solver::deposit_ballistic(bed.packing.radii, options, bed.packing.positions);
   if (!summary.ok()) throw InputError("bed: ballistic deposition failed: " + summary.message);
   bed.die = die_of_bed(bed.packing, die_radius, config.bed);
-  bed.summary = fmt::format("deposited {} spheres in {:.2f} s (packing fraction {:.4f})", count,
-                            summary.seconds, summary.packing_fraction);
+  bed.summary = fmt::format(
+      "deposited {} spheres, radius {}, in {:.2f} s (packing fraction {:.4f} overall, {:.4f} "
+      "bulk)",
+      count, config.particles.radius.describe(), summary.seconds, summary.packing_fraction,
+      summary.bulk_packing_fraction);
   return bed;
 }
 

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
+#include <vector>
 
 #include "atomic_file.hpp"
 #include "config_json.hpp"
@@ -20,6 +23,8 @@ constexpr double kFractionSumTolerance = 1e-9;
 constexpr double kMaxPackingFraction = 0.64;
 /// ... in a column this many particle diameters high (see config_io.hpp).
 constexpr double kMaxColumnDiameters = 1000.0;
+/// Ballistic deposition needs a die at least this many largest-particle diameters wide.
+constexpr double kMinDieDiameters = 3.0;
 
 // Core from_string functions throw InputError naming the allowed values; the path is
 // added here.
@@ -77,14 +82,146 @@ void read_bed(const ObjectReader& top, const fs::path& base_dir, BedConfig& bed)
   }
 }
 
+// The keys each radius distribution takes besides "distribution" (lognormal: median or mu).
+std::vector<std::string_view> radius_keys(RadiusDistributionType type) {
+  switch (type) {
+    case RadiusDistributionType::monodisperse:
+      return {"radius"};
+    case RadiusDistributionType::uniform:
+      return {"min", "max"};
+    case RadiusDistributionType::normal:
+      return {"mean", "std_dev", "min", "max"};
+    case RadiusDistributionType::lognormal:
+      return {"median", "mu", "sigma", "min", "max"};
+    case RadiusDistributionType::table:
+      return {"table"};
+  }
+  return {};
+}
+
+std::string joined(const std::vector<std::string_view>& keys) {
+  std::string out;
+  for (const std::string_view key : keys) {
+    if (!out.empty()) out += ", ";
+    out += key;
+  }
+  return out;
+}
+
+void read_radius_table(const ObjectReader& reader, RadiusDistribution& radius) {
+  const Json& list = reader.require("table", "required with distribution 'table'");
+  const JsonPath where = reader.path_of("table");
+  if (!list.is_array()) {
+    where.fail("must be an array of {\"radius\": m, \"fraction\": number fraction}, got " +
+               describe(list));
+  }
+  if (list.empty()) where.fail("must list at least one radius");
+  radius.table.resize(list.size());
+  double sum = 0.0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const ObjectReader row(list[k], where.element(k), {"radius", "fraction"});
+    RadiusFraction& entry = radius.table[k];
+    row.read_required("radius", entry.radius);
+    row.read_required("fraction", entry.fraction);
+    if (!(entry.radius > 0.0)) row.check("radius must be > 0 (m)");
+    if (!(entry.fraction > 0.0 && entry.fraction <= 1.0)) row.check("fraction must be in (0, 1]");
+    for (std::size_t j = 0; j < k; ++j) {
+      if (radius.table[j].radius == entry.radius) {
+        row.path_of("radius").fail(fmt::format(
+            "{} m is already listed in table[{}]: list each radius once", entry.radius, j));
+      }
+    }
+    sum += entry.fraction;
+  }
+  if (std::abs(sum - 1.0) > kFractionSumTolerance) {
+    where.fail(
+        fmt::format("fractions must sum to 1 (within {}), got {}", kFractionSumTolerance, sum));
+  }
+}
+
+// particles.radius: a number (monodisperse, m) or an object naming its distribution.
+void read_radius(const ObjectReader& particles, RadiusDistribution& radius) {
+  const Json& value = particles.require("radius", "required with bed.method 'ballistic'");
+  const JsonPath where = particles.path_of("radius");
+  if (value.is_number()) {
+    radius = RadiusDistribution::monodisperse_of(to_double(value, where));
+    if (!(radius.radius > 0.0)) particles.check("radius must be > 0 (m)");
+    return;
+  }
+  if (!value.is_object()) {
+    where.fail(
+        "must be a radius in m or an object {\"distribution\": monodisperse, uniform, normal, "
+        "lognormal or table, ...}, got " +
+        describe(value));
+  }
+  const ObjectReader reader(value, where,
+                            {"distribution", "radius", "min", "max", "mean", "std_dev", "median",
+                             "mu", "sigma", "table"});
+  std::string name;
+  reader.read_required("distribution", name,
+                       "one of monodisperse, uniform, normal, lognormal, table");
+  radius = RadiusDistribution{};
+  radius.type = parse_enum(reader, "distribution", name, radius_distribution_from_string);
+  const std::vector<std::string_view> keys = radius_keys(radius.type);
+  for (const char* key :
+       {"radius", "min", "max", "mean", "std_dev", "median", "mu", "sigma", "table"}) {
+    if (reader.find(key) != nullptr &&
+        std::find(keys.begin(), keys.end(), std::string_view(key)) == keys.end()) {
+      reader.path_of(key).fail(
+          fmt::format("not used with distribution '{}' (it takes: {})", name, joined(keys)));
+    }
+  }
+  const std::string hint = "required with distribution '" + name + "'";
+  switch (radius.type) {
+    case RadiusDistributionType::monodisperse:
+      reader.read_required("radius", radius.radius, hint);
+      break;
+    case RadiusDistributionType::uniform:
+      break;
+    case RadiusDistributionType::normal:
+      reader.read_required("mean", radius.mean, hint);
+      reader.read_required("std_dev", radius.std_dev, hint);
+      break;
+    case RadiusDistributionType::lognormal: {
+      const bool has_median = reader.find("median") != nullptr;
+      const bool has_mu = reader.find("mu") != nullptr;
+      if (has_median && has_mu) {
+        reader.path_of("mu").fail("give median or mu (= ln(median / 1 m)), not both");
+      }
+      if (has_mu) {
+        double mu = 0.0;
+        reader.read("mu", mu);
+        radius.median = std::exp(mu);
+        if (!(std::isfinite(radius.median) && radius.median > 0.0)) {
+          reader.path_of("mu").fail(fmt::format(
+              "exp(mu) is the median radius in m and must be finite and > 0, got mu = {}", mu));
+        }
+      } else {
+        reader.read_required("median", radius.median, hint + ", or give mu = ln(median / 1 m)");
+      }
+      reader.read_required("sigma", radius.sigma, hint);
+      break;
+    }
+    case RadiusDistributionType::table:
+      read_radius_table(reader, radius);
+      break;
+  }
+  if (radius.type == RadiusDistributionType::uniform ||
+      radius.type == RadiusDistributionType::normal ||
+      radius.type == RadiusDistributionType::lognormal) {
+    reader.read_required("min", radius.min, hint);
+    reader.read_required("max", radius.max, hint);
+  }
+  reader.check(radius.validate());
+}
+
 void read_particles(const ObjectReader& top, BedMethod method, ParticlesConfig& particles) {
   const ObjectReader reader(top.require("particles"), top.path_of("particles"),
                             {"count", "radius", "materials"});
   if (method == BedMethod::ballistic) {
     reader.read_required("count", particles.count, "required with bed.method 'ballistic'");
-    reader.read_required("radius", particles.radius, "required with bed.method 'ballistic'");
     if (particles.count < 1) reader.check("count must be >= 1");
-    if (!(particles.radius > 0.0)) reader.check("radius must be > 0 (m)");
+    read_radius(reader, particles.radius);
   } else {
     for (const char* key : {"count", "radius"}) {
       if (reader.find(key) != nullptr) {
@@ -188,26 +325,74 @@ void read_output(const ObjectReader& top, OutputConfig& output) {
 
 // A generated bed must fit its die (see config_io.hpp for the bound and its reason).
 void check_ballistic_bed(const ObjectReader& top, const SimulationConfig& config) {
-  const double radius = config.particles.radius;
+  const RadiusDistribution& radius = config.particles.radius;
+  const bool mono = radius.type == RadiusDistributionType::monodisperse;
+  const double largest = radius.largest();
   const double die_radius = 0.5 * config.die.diameter;
-  if (!(config.die.diameter > 2.0 * radius)) {
+  // Ballistic deposition needs D/2 >= 3 R_max (see solver/deposition.hpp).
+  if (!(config.die.diameter >= kMinDieDiameters * 2.0 * largest)) {
     top.path_of("die")
         .key("diameter")
-        .fail(fmt::format("must exceed the particle diameter 2 x particles.radius = {} m, got {}",
-                          2.0 * radius, config.die.diameter));
+        .fail(fmt::format(
+            "must be at least {} particle diameters for ballistic deposition ({} x the {} = {} m), "
+            "got {}",
+            kMinDieDiameters, 2.0 * kMinDieDiameters,
+            mono ? fmt::format("particles.radius {} m", largest)
+                 : fmt::format("largest radius {} m of particles.radius", largest),
+            kMinDieDiameters * 2.0 * largest, config.die.diameter));
   }
-  // N <= phi (pi Rd^2 x k 2R) / ((4/3) pi R^3) = 1.5 phi k (Rd/R)^2
-  const double max_count = 1.5 * kMaxPackingFraction * kMaxColumnDiameters * (die_radius / radius) *
-                           (die_radius / radius);
+  // N (4/3) pi <R^3> <= phi pi Rd^2 k 2 <R>, i.e. for equal spheres N <= 1.5 phi k (Rd/R)^2.
+  const double mean = radius.mean_radius();
+  // Floored with a relative allowance for the round-off of the moments, so that round
+  // bounds (512000, not 511999) come out as such.
+  const double max_count = std::floor(1.5 * kMaxPackingFraction * kMaxColumnDiameters * die_radius *
+                                      die_radius * mean / radius.moment(3) * (1.0 + 1e-12));
   if (config.particles.count > max_count) {
     top.path_of("particles")
         .key("count")
         .fail(fmt::format(
-            "{} spheres of radius {} m cannot form a bed in a die of diameter {} m (at most {:.0f} "
-            "fit at packing fraction {} in a column {} diameters high)",
-            config.particles.count, radius, config.die.diameter, std::floor(max_count),
+            "{} spheres of {}radius {} m cannot form a bed in a die of diameter {} m (at most "
+            "{:.0f} fit at packing fraction {} in a column {} diameters high)",
+            config.particles.count, mono ? "" : "mean ", mean, config.die.diameter, max_count,
             kMaxPackingFraction, kMaxColumnDiameters));
   }
+}
+
+// Monodisperse as a plain number (the form of DESIGN.md), anything else as an object.
+OrderedJson radius_to_json(const RadiusDistribution& radius) {
+  if (radius.type == RadiusDistributionType::monodisperse) return OrderedJson(radius.radius);
+  OrderedJson out;
+  out["distribution"] = to_string(radius.type);
+  switch (radius.type) {
+    case RadiusDistributionType::monodisperse:
+      break;
+    case RadiusDistributionType::uniform:
+      break;
+    case RadiusDistributionType::normal:
+      out["mean"] = radius.mean;
+      out["std_dev"] = radius.std_dev;
+      break;
+    case RadiusDistributionType::lognormal:
+      out["median"] = radius.median;
+      out["sigma"] = radius.sigma;
+      break;
+    case RadiusDistributionType::table: {
+      OrderedJson rows = OrderedJson::array();
+      for (const RadiusFraction& row : radius.table) {
+        OrderedJson entry;
+        entry["radius"] = row.radius;
+        entry["fraction"] = row.fraction;
+        rows.push_back(std::move(entry));
+      }
+      out["table"] = std::move(rows);
+      break;
+    }
+  }
+  if (radius.type != RadiusDistributionType::table) {
+    out["min"] = radius.min;
+    out["max"] = radius.max;
+  }
+  return out;
 }
 
 }  // namespace
@@ -233,7 +418,7 @@ OrderedJson config_to_json_value(const SimulationConfig& config) {
   OrderedJson particles = OrderedJson::object();
   if (config.bed.method == BedMethod::ballistic) {
     particles["count"] = config.particles.count;
-    particles["radius"] = config.particles.radius;
+    particles["radius"] = radius_to_json(config.particles.radius);
   }
   OrderedJson materials = OrderedJson::array();
   for (const MaterialEntry& entry : config.particles.materials) {

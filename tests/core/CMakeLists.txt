@@ -1,1 +1,2 @@
-gcm_add_test(gcm_core_tests SOURCES packing_test.cpp options_test.cpp LIBS gcm::core)
+gcm_add_test(gcm_core_tests SOURCES packing_test.cpp options_test.cpp radius_distribution_test.cpp
+  LIBS gcm::core)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "gcm/core/error.hpp"
@@ -26,6 +28,12 @@ std::string config(const std::string& particles = kParticles, const std::string&
 
 std::string particles_with_material(const std::string& material) {
   return R"({"count": 100, "radius": 1.25e-4, "materials": [)" + material + "]}";
+}
+
+/// Ballistic particles with the given particles.radius (JSON text).
+std::string radius_particles(const std::string& radius) {
+  return R"({"count": 100, "radius": )" + radius +
+         R"(, "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35}]})";
 }
 
 /// The message of the InputError that parse_config throws, or "" when it does not.
@@ -148,8 +156,10 @@ const MalformedConfig kMalformed[] = {
      "particles.count: 2000000 spheres of radius 0.000125 m cannot form a bed in a die of "
      "diameter 0.01 m (at most 1536000 fit"},
     {"die_smaller_than_a_particle", config(kParticles, R"({"diameter": 0.0002})"),
-     "die.diameter: must exceed the particle diameter 2 x particles.radius = 0.00025 m, got "
-     "0.0002"},
+     "die.diameter: must be at least 3 particle diameters for ballistic deposition (6 x the "
+     "particles.radius 0.000125 m = 0.00075 m), got 0.0002"},
+    {"die_narrower_than_deposition_needs", config(kParticles, R"({"diameter": 0.0007})"),
+     "die.diameter: must be at least 3 particle diameters"},
     {"die_zero", config(kParticles, R"({"diameter": 0})"), "die.diameter: must be > 0 (m), got 0"},
     {"steps_zero", config(kParticles, kDie, R"("compaction": {"steps": 0})"),
      "compaction.steps: must be >= 1, got 0"},
@@ -202,6 +212,128 @@ const MalformedConfig kMalformed[] = {
     {"densities_without_list_schedule",
      config(kParticles, kDie, R"("compaction": {"densities": [0.6, 0.7]})"),
      "compaction.densities: only with compaction.schedule 'list'"},
+    // radius distributions (particles.radius)
+    {"radius_as_string", config(radius_particles(R"("1.25e-4")")),
+     "particles.radius: must be a radius in m or an object {\"distribution\": monodisperse, "
+     "uniform, normal, lognormal or table, ...}, got \"1.25e-4\""},
+    {"radius_as_boolean", config(radius_particles("true")),
+     "particles.radius: must be a radius in m or an object"},
+    {"radius_negative", config(radius_particles("-1e-4")),
+     "particles.radius: must be > 0 (m), got -0.0001"},
+    {"distribution_missing", config(radius_particles(R"({"min": 1e-4, "max": 2e-4})")),
+     "particles.radius.distribution: missing (one of monodisperse, uniform, normal, lognormal, "
+     "table)"},
+    {"distribution_unknown", config(radius_particles(R"({"distribution": "gaussian"})")),
+     "particles.radius.distribution: unknown radius distribution 'gaussian' (allowed: "
+     "monodisperse, uniform, normal, lognormal, table)"},
+    {"distribution_not_a_string", config(radius_particles(R"({"distribution": 3})")),
+     "particles.radius.distribution: must be a string, got 3"},
+    {"distribution_key_misspelt",
+     config(radius_particles(
+         R"({"distribution": "normal", "mean": 1e-4, "std": 1e-5, "min": 5e-5, "max": 2e-4})")),
+     "particles.radius.std: unknown key"},
+    {"distribution_key_of_another_law",
+     config(radius_particles(R"({"distribution": "uniform", "min": 1e-4, "max": 2e-4,
+                                 "sigma": 0.2})")),
+     "particles.radius.sigma: not used with distribution 'uniform' (it takes: min, max)"},
+    {"monodisperse_object_with_min",
+     config(radius_particles(R"({"distribution": "monodisperse", "radius": 1e-4, "min": 1e-4})")),
+     "particles.radius.min: not used with distribution 'monodisperse' (it takes: radius)"},
+    {"monodisperse_object_without_radius",
+     config(radius_particles(R"({"distribution": "monodisperse"})")),
+     "particles.radius.radius: missing (required with distribution 'monodisperse')"},
+    {"uniform_without_max", config(radius_particles(R"({"distribution": "uniform", "min": 1e-4})")),
+     "particles.radius.max: missing (required with distribution 'uniform')"},
+    {"uniform_min_zero",
+     config(radius_particles(R"({"distribution": "uniform", "min": 0, "max": 2e-4})")),
+     "particles.radius.min: must be a finite number > 0 (m), got 0"},
+    {"uniform_max_not_above_min",
+     config(radius_particles(R"({"distribution": "uniform", "min": 2e-4, "max": 1e-4})")),
+     "particles.radius.max: must be > min = 0.0002 m, got 0.0001"},
+    {"uniform_max_overflows",
+     config(radius_particles(R"({"distribution": "uniform", "min": 1e-4, "max": 1e999})")),
+     "particles.radius.max: number overflow"},
+    {"normal_without_std_dev",
+     config(
+         radius_particles(R"({"distribution": "normal", "mean": 1e-4, "min": 5e-5, "max": 2e-4})")),
+     "particles.radius.std_dev: missing (required with distribution 'normal')"},
+    {"normal_std_dev_negative",
+     config(radius_particles(
+         R"({"distribution": "normal", "mean": 1e-4, "std_dev": -1e-5, "min": 5e-5, "max": 2e-4})")),
+     "particles.radius.std_dev: must be a finite number > 0 (m), got -1e-05"},
+    {"normal_mean_in_mm",
+     config(radius_particles(
+         R"({"distribution": "normal", "mean": 0.125, "std_dev": 0.01, "min": 5e-5, "max": 2e-4})")),
+     "of the normal law's probability (at least 1e-06 is required): check the units of mean "
+     "and std_dev"},
+    {"lognormal_sigma_zero",
+     config(radius_particles(
+         R"({"distribution": "lognormal", "median": 1e-4, "sigma": 0, "min": 5e-5, "max": 2e-4})")),
+     "particles.radius.sigma: must be a finite number > 0 (standard deviation of ln R), got 0"},
+    {"lognormal_without_median",
+     config(radius_particles(
+         R"({"distribution": "lognormal", "sigma": 0.2, "min": 5e-5, "max": 2e-4})")),
+     "particles.radius.median: missing (required with distribution 'lognormal', or give mu = "
+     "ln(median / 1 m))"},
+    {"lognormal_median_and_mu",
+     config(radius_particles(R"({"distribution": "lognormal", "median": 1e-4, "mu": -9.2,
+                                 "sigma": 0.2, "min": 5e-5, "max": 2e-4})")),
+     "particles.radius.mu: give median or mu (= ln(median / 1 m)), not both"},
+    {"lognormal_mu_overflows",
+     config(radius_particles(R"({"distribution": "lognormal", "mu": 1000, "sigma": 0.2,
+                                 "min": 5e-5, "max": 2e-4})")),
+     "particles.radius.mu: exp(mu) is the median radius in m and must be finite and > 0, got mu "
+     "= 1000"},
+    {"lognormal_median_far_outside_bounds",
+     config(radius_particles(R"({"distribution": "lognormal", "median": 1e-4, "sigma": 0.01,
+                                 "min": 2e-4, "max": 3e-4})")),
+     "particles.radius: [min, max] = [0.0002, 0.0003] m holds only"},
+    {"table_missing", config(radius_particles(R"({"distribution": "table"})")),
+     "particles.radius.table: missing (required with distribution 'table')"},
+    {"table_not_an_array",
+     config(radius_particles(R"({"distribution": "table", "table": {"radius": 1e-4}})")),
+     "particles.radius.table: must be an array of {\"radius\": m, \"fraction\": number "
+     "fraction}"},
+    {"table_empty", config(radius_particles(R"({"distribution": "table", "table": []})")),
+     "particles.radius.table: must list at least one radius"},
+    {"table_row_without_fraction",
+     config(radius_particles(R"({"distribution": "table", "table": [{"radius": 1e-4}]})")),
+     "particles.radius.table[0].fraction: missing"},
+    {"table_row_unknown_key",
+     config(radius_particles(
+         R"({"distribution": "table", "table": [{"radius": 1e-4, "fraction": 1, "r": 2}]})")),
+     "particles.radius.table[0].r: unknown key (allowed: radius, fraction)"},
+    {"table_radius_negative", config(radius_particles(R"({"distribution": "table", "table": [
+         {"radius": 1e-4, "fraction": 0.5}, {"radius": -1e-4, "fraction": 0.5}]})")),
+     "particles.radius.table[1].radius: must be > 0 (m), got -0.0001"},
+    {"table_fraction_above_one",
+     config(radius_particles(
+         R"({"distribution": "table", "table": [{"radius": 1e-4, "fraction": 1.5}]})")),
+     "particles.radius.table[0].fraction: must be in (0, 1], got 1.5"},
+    {"table_radius_twice", config(radius_particles(R"({"distribution": "table", "table": [
+         {"radius": 1e-4, "fraction": 0.5}, {"radius": 1e-4, "fraction": 0.5}]})")),
+     "particles.radius.table[1].radius: 0.0001 m is already listed in table[0]"},
+    {"table_fractions_not_summing_to_one",
+     config(radius_particles(R"({"distribution": "table", "table": [
+         {"radius": 1e-4, "fraction": 0.5}, {"radius": 2e-4, "fraction": 0.4}]})")),
+     "particles.radius.table: fractions must sum to 1 (within 1e-09), got 0.9"},
+    {"die_narrower_than_the_largest_radius_needs",
+     config(radius_particles(R"({"distribution": "lognormal", "median": 1e-4, "sigma": 0.2,
+                                 "min": 5e-5, "max": 2.5e-4})"),
+            R"({"diameter": 0.001})"),
+     "die.diameter: must be at least 3 particle diameters for ballistic deposition (6 x the "
+     "largest radius 0.00025 m of particles.radius = 0.0015 m), got 0.001"},
+    {"too_many_polydisperse_particles",
+     config(R"({"count": 2000000, "radius": {"distribution": "table", "table": [
+                {"radius": 1.25e-4, "fraction": 0.5}, {"radius": 2.5e-4, "fraction": 0.5}]},
+                "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35}]})"),
+     "particles.count: 2000000 spheres of mean radius 0.0001875 m cannot form a bed in a die of "
+     "diameter 0.01 m (at most 512000 fit"},
+    {"distribution_with_file_bed",
+     config(R"({"radius": {"distribution": "uniform", "min": 1e-4, "max": 2e-4},
+                "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35}]})",
+            kDie, R"("bed": {"method": "file", "path": "b.csv"})"),
+     "particles.radius: not used with bed.method 'file'"},
     // JSON syntax
     {"duplicate_key", config(kParticles, kDie, R"("die": {"diameter": 0.02})"),
      "config.json: die: duplicate key"},
@@ -235,7 +367,8 @@ TEST(ConfigRead, DesignExampleGivesItsValues) {
     })",
                                           "/base", "design.json");
   EXPECT_EQ(c.particles.count, 40000);
-  EXPECT_EQ(c.particles.radius, 1.25e-4);
+  EXPECT_EQ(c.particles.radius.type, RadiusDistributionType::monodisperse);
+  EXPECT_EQ(c.particles.radius.radius, 1.25e-4);
   ASSERT_EQ(c.particles.materials.size(), 1u);
   EXPECT_EQ(c.particles.materials[0].material.young_modulus, 7.0e9);
   EXPECT_EQ(c.particles.materials[0].material.poisson_ratio, 0.35);
@@ -328,7 +461,21 @@ TEST(ConfigRead, MissingFileIsAnInputErrorNamingIt) {
 
 void expect_same_config(const SimulationConfig& a, const SimulationConfig& b) {
   EXPECT_EQ(a.particles.count, b.particles.count);
-  EXPECT_EQ(a.particles.radius, b.particles.radius);
+  const RadiusDistribution& ra = a.particles.radius;
+  const RadiusDistribution& rb = b.particles.radius;
+  EXPECT_EQ(ra.type, rb.type);
+  EXPECT_EQ(ra.radius, rb.radius);
+  EXPECT_EQ(ra.min, rb.min);
+  EXPECT_EQ(ra.max, rb.max);
+  EXPECT_EQ(ra.mean, rb.mean);
+  EXPECT_EQ(ra.std_dev, rb.std_dev);
+  EXPECT_EQ(ra.median, rb.median);
+  EXPECT_EQ(ra.sigma, rb.sigma);
+  ASSERT_EQ(ra.table.size(), rb.table.size());
+  for (std::size_t k = 0; k < ra.table.size(); ++k) {
+    EXPECT_EQ(ra.table[k].radius, rb.table[k].radius);
+    EXPECT_EQ(ra.table[k].fraction, rb.table[k].fraction);
+  }
   ASSERT_EQ(a.particles.materials.size(), b.particles.materials.size());
   for (std::size_t k = 0; k < a.particles.materials.size(); ++k) {
     EXPECT_EQ(a.particles.materials[k].material.young_modulus,
@@ -428,6 +575,91 @@ TEST(ConfigRoundTrip, ResolvedConfigListsEveryDefault) {
   }
   EXPECT_EQ(json.find("\"densities\""), std::string::npos) << "densities only with 'list'";
   EXPECT_EQ(json.find("\"path\""), std::string::npos) << "path only with a file bed";
+}
+
+// ---- radius distributions ------------------------------------------------------------
+
+RadiusDistribution radius_of(const std::string& radius) {
+  return parse_config(config(radius_particles(radius)), "/base", "config.json").particles.radius;
+}
+
+TEST(ConfigRadius, PlainNumberAndMonodisperseObjectAreTheSame) {
+  const RadiusDistribution plain = radius_of("1.25e-4");
+  const RadiusDistribution object =
+      radius_of(R"({"distribution": "monodisperse", "radius": 1.25e-4})");
+  EXPECT_EQ(plain.type, RadiusDistributionType::monodisperse);
+  EXPECT_EQ(object.type, RadiusDistributionType::monodisperse);
+  EXPECT_EQ(plain.radius, 1.25e-4);
+  EXPECT_EQ(object.radius, 1.25e-4);
+  // Written back as the plain number of DESIGN.md's example.
+  const std::string json = config_to_json(
+      parse_config(config(radius_particles(R"({"distribution": "monodisperse", "radius": 2e-4})")),
+                   "/base", "config.json"));
+  EXPECT_NE(json.find("\"radius\": 0.0002,"), std::string::npos) << json;
+}
+
+TEST(ConfigRadius, EachDistributionGivesItsFields) {
+  const RadiusDistribution u =
+      radius_of(R"({"distribution": "uniform", "min": 1e-4, "max": 2e-4})");
+  EXPECT_EQ(u.type, RadiusDistributionType::uniform);
+  EXPECT_EQ(u.min, 1e-4);
+  EXPECT_EQ(u.max, 2e-4);
+  const RadiusDistribution n = radius_of(
+      R"({"distribution": "normal", "mean": 1.25e-4, "std_dev": 1e-5, "min": 1e-4, "max": 1.5e-4})");
+  EXPECT_EQ(n.type, RadiusDistributionType::normal);
+  EXPECT_EQ(n.mean, 1.25e-4);
+  EXPECT_EQ(n.std_dev, 1e-5);
+  EXPECT_EQ(n.min, 1e-4);
+  EXPECT_EQ(n.max, 1.5e-4);
+  const RadiusDistribution l = radius_of(
+      R"({"distribution": "lognormal", "median": 1.25e-4, "sigma": 0.2, "min": 6e-5, "max": 2.5e-4})");
+  EXPECT_EQ(l.type, RadiusDistributionType::lognormal);
+  EXPECT_EQ(l.median, 1.25e-4);
+  EXPECT_EQ(l.sigma, 0.2);
+  // mu = ln(median / 1 m) is stored as the median.
+  const RadiusDistribution mu = radius_of(
+      R"({"distribution": "lognormal", "mu": -9.0, "sigma": 0.2, "min": 6e-5, "max": 2.5e-4})");
+  EXPECT_EQ(mu.median, std::exp(-9.0));
+  const RadiusDistribution t = radius_of(R"({"distribution": "table", "table": [
+      {"radius": 2e-4, "fraction": 0.25}, {"radius": 1e-4, "fraction": 0.75}]})");
+  EXPECT_EQ(t.type, RadiusDistributionType::table);
+  ASSERT_EQ(t.table.size(), 2u);
+  EXPECT_EQ(t.table[0].radius, 2e-4);
+  EXPECT_EQ(t.table[0].fraction, 0.25);
+  EXPECT_EQ(t.table[1].radius, 1e-4);
+  EXPECT_EQ(t.table[1].fraction, 0.75);
+}
+
+// Values whose decimal forms are long, so that a lossy number format would show.
+TEST(ConfigRoundTrip, EveryRadiusDistributionSurvivesExactly) {
+  for (
+      const char* radius :
+      {R"({"distribution": "uniform", "min": 1.0000000000000001e-4, "max": 2.3333333333333333e-4})",
+       R"({"distribution": "normal", "mean": 1.2345678901234567e-4, "std_dev": 1.1111111111111111e-5,
+            "min": 0.30000000000000004e-4, "max": 2.0e-4})",
+       R"({"distribution": "lognormal", "mu": -8.987654321, "sigma": 0.21, "min": 6e-5,
+            "max": 2.5e-4})",
+       R"({"distribution": "table", "table": [{"radius": 1.2e-4, "fraction": 0.3333333333333333},
+            {"radius": 2.4e-4, "fraction": 0.6666666666666667}]})"}) {
+    SCOPED_TRACE(radius);
+    const SimulationConfig original =
+        parse_config(config(radius_particles(radius)), "/base", "config.json");
+    const std::string json = config_to_json(original);
+    const SimulationConfig again = parse_config(json, "/elsewhere", "resolved.json");
+    expect_same_config(original, again);
+    EXPECT_EQ(config_to_json(again), json);
+    EXPECT_NE(json.find("\"distribution\""), std::string::npos) << json;
+    EXPECT_EQ(json.find("\"mu\""), std::string::npos) << "mu is written as the median";
+  }
+}
+
+TEST(ConfigRadius, PolydisperseExampleConfigReads) {
+  const SimulationConfig c =
+      read_config(std::filesystem::path(GCM_SOURCE_DIR) / "data/configs/polydisperse-example.json");
+  EXPECT_EQ(c.bed.method, BedMethod::ballistic);
+  EXPECT_EQ(c.particles.radius.type, RadiusDistributionType::lognormal);
+  EXPECT_EQ(c.particles.radius.validate(), "");
+  EXPECT_GE(c.particles.materials.size(), 2u);
 }
 
 }  // namespace

@@ -4,4 +4,5 @@ gcm_add_test(gcm_solver_tests
     deposition_test.cpp
     equilibrium_test.cpp
     kernels_test.cpp
+    polydisperse_deposition_test.cpp
   LIBS gcm::solver OpenMP::OpenMP_CXX)

@@ -495,6 +495,8 @@ void expect_reference_densities(const Bed& bed, double die_radius) {
   const double phi = solid_fraction(bed.positions, bed.radii, bulk);
   EXPECT_GT(phi, 0.57);
   EXPECT_LT(phi, 0.60);
+  // The summary's bulk fraction (measure_bulk) is this measurement, coded independently.
+  EXPECT_NEAR(bed.summary.bulk_packing_fraction, phi, 1e-5);
   // First layer on the punch, and the ring one diameter wide along the wall.
   const Region punch_layer{.radius = bulk.radius, .z0 = 0.0, .z1 = 2.0 * kR};
   EXPECT_LT(solid_fraction(bed.positions, bed.radii, punch_layer), phi - 0.05);
@@ -630,15 +632,16 @@ TEST(DepositionReference, FortyThousandSpheresInTheReferenceDie) {
   const double phi = solid_fraction(bed.positions, bed.radii, bulk);
   const StabilityReport report = check_bed(bed.positions, bed.radii, die_radius, kContactTol * kR);
   std::printf(
-      "40k reference bed: median %.3f s; bulk packing fraction %.4f; overall %.4f "
-      "(bed height %.4f mm); %lld moves; %d on the punch, %d on the wall\n",
-      seconds[1], phi, bed.summary.packing_fraction, bed.summary.bed_height * 1e3,
-      static_cast<long long>(bed.summary.total_moves), bed.summary.on_punch,
-      bed.summary.on_die_wall);
+      "40k reference bed: median %.3f s; bulk packing fraction %.4f (summary %.4f); overall "
+      "%.4f (bed height %.4f mm); %lld moves; %d on the punch, %d on the wall\n",
+      seconds[1], phi, bed.summary.bulk_packing_fraction, bed.summary.packing_fraction,
+      bed.summary.bed_height * 1e3, static_cast<long long>(bed.summary.total_moves),
+      bed.summary.on_punch, bed.summary.on_die_wall);
   EXPECT_LT(seconds[1], 5.0);
   EXPECT_TRUE(report.ok) << report.message;
   EXPECT_GT(phi, 0.57);
   EXPECT_LT(phi, 0.60);
+  EXPECT_NEAR(bed.summary.bulk_packing_fraction, phi, 1e-5);
 }
 
 }  // namespace

@@ -12,8 +12,21 @@
 //
 //   particles   required. materials (required, >= 1 entry) [{young_modulus (required, Pa),
 //               poisson_ratio (required), fraction (number fraction, default 1)}];
-//               count and radius (m) are required with bed.method "ballistic" and
+//               count and radius are required with bed.method "ballistic" and
 //               refused with "file" (the particles then come from the file).
+//               radius is a number (m: every sphere alike) or an object with
+//               "distribution" and that distribution's keys, all required (m, except
+//               sigma and fractions; gcm::RadiusDistribution):
+//                 {"distribution": "monodisperse", "radius"}
+//                 {"distribution": "uniform", "min", "max"}
+//                 {"distribution": "normal", "mean", "std_dev", "min", "max"}   (truncated)
+//                 {"distribution": "lognormal", "median" or "mu", "sigma", "min", "max"}
+//                 {"distribution": "table", "table": [{"radius", "fraction"}, ...]}
+//               Keys of another distribution are refused; 0 < min < max; [min, max]
+//               must hold >= 1e-6 of the untruncated law; table radii distinct, table
+//               fractions in (0, 1] summing to 1 within 1e-9. mu = ln(median / 1 m) is
+//               written back as median. The resolved config writes a monodisperse
+//               radius as a plain number.
 //   die         required. diameter (m).
 //   bed         method "ballistic" (default) with seed (unsigned integer), or "file"
 //               with path (required; relative to the config's directory) and optional
@@ -32,9 +45,11 @@
 // Cross-field rules:
 //   - material fractions sum to 1 within 1e-9 (ballistic beds; file beds take the
 //     material of each particle from the file);
-//   - ballistic: die.diameter > 2 x particles.radius, and particles.count at most what
-//     fits in the die at random close packing (0.64) in a column 1000 diameters high,
-//     i.e. count <= 960 (D/2)^2 / R^2. The paper's bed is about 0.6 die diameters high;
+//   - ballistic: die.diameter >= 6 x the largest radius (3 particle diameters, what
+//     deposition needs), and particles.count at most what fits in the die at random
+//     close packing (0.64) in a column 1000 mean diameters high, i.e.
+//     count <= 960 (D/2)^2 <R> / <R^3> (960 (D/2)^2 / R^2 for equal spheres). The
+//     paper's bed is about 0.6 die diameters high;
 //     the bound only catches absurd inputs (a wrong exponent, a die in mm) before a
 //     deposition that would run for days or exhaust memory;
 //   - bed.z_lower < bed.z_upper when both are given.

@@ -32,7 +32,14 @@
 // exactly), so a seed gives the same bed bit for bit with GCC or Clang at any -O
 // level (verified: GCC 12 -O0/-O2, Clang 14 -O2 and -O3 -march=native), single-
 // threaded. GCC builds that fuse a*b+c into FMA instructions (-march=native, even
-// with -ffp-contract=off) give other, equally valid beds.
+// with -ffp-contract=off) give other, equally valid beds. (Radii drawn from a
+// normal or lognormal law, draw_radii below, also pass through erfc, log and exp.)
+//
+// Polydisperse beds: the spheres may have any radii, deposited in the order given.
+// Contact distances are R + R_k, the cell grid has edge 2 R_max (so every possible
+// contact lies in the neighbouring cells), the wall is at D/2 - R for each sphere,
+// and the event tolerances are in units of R_max (contacts exact to round-off still
+// hold far below 1e-9 R_min for size ratios R_max / R_min up to 10 and beyond).
 //
 // Example:
 //   gcm::solver::DepositionOptions options{.die_radius = 5e-3, .seed = 7};
@@ -46,7 +53,37 @@
 #include <string>
 #include <vector>
 
+#include "gcm/core/config.hpp"
+
 namespace gcm::solver {
+
+// ---------------------------------------------------------------------------------
+// What to deposit: radii and materials of a generated bed, reproducible from the bed's
+// seed. Each draw has its own std::mt19937_64 stream derived from the seed (the drop
+// points of deposit_ballistic use the seed itself), so changing the radius law does
+// not move the materials and vice versa. Uniforms are built from the engine's top 53
+// bits, u = (k + 1/2) 2^-53 in (0, 1), and every transformation is an explicit formula
+// (no std:: distribution, whose output differs between standard libraries): radii of
+// the continuous laws are RadiusDistribution::quantile(u) (uniform, truncated normal
+// and lognormal by inverse CDF, the normal through erfc, log and exp, so bit-identical
+// for a given maths library; the uniform law uses only * and +).
+
+/// `count` (>= 0) radii, m, in deposition order. Monodisperse: all equal, nothing
+/// drawn. Uniform, normal, lognormal: independent draws by inverse CDF. Table: exact
+/// counts (number fraction x count, rounded cumulatively so that they sum to count: a
+/// row's count is off by less than 1 from fraction x count) in a random order (Fisher-
+/// Yates on raw 64-bit draws). Throws InputError for an invalid distribution. O(count).
+/// Example: draw_radii(config.particles.radius, config.particles.count, config.bed.seed).
+Eigen::VectorXd draw_radii(const RadiusDistribution& distribution, int count, std::uint64_t seed);
+
+/// Material indices 0 ... fractions.size() - 1 of `count` particles with the given
+/// number fractions (each > 0, summing to about 1): exact counts as for a radius
+/// table, in a random order. Throws InputError for empty or non-positive fractions. O(count).
+std::vector<int> draw_materials(const std::vector<double>& fractions, int count,
+                                std::uint64_t seed);
+
+// ---------------------------------------------------------------------------------
+// Deposition.
 
 /// Knobs of deposit_ballistic; the defaults suit the reference study.
 struct DepositionOptions {
@@ -88,10 +125,13 @@ struct DepositionSummary {
   double bed_height = 0.0;       ///< highest sphere surface above the lower punch, m
   /// Overall solid fraction: sum (4/3) pi R^3 / (pi (D/2)^2 bed_height).
   double packing_fraction = 0.0;
-  double seconds = 0.0;  ///< wall time
+  /// Solid fraction of the bulk, 4 mean radii from the wall, the punch and the free
+  /// surface (measure_bulk); NaN when the bed is too small to have a bulk.
+  double bulk_packing_fraction = 0.0;
+  double seconds = 0.0;  ///< wall time of the deposition (the bulk measure excluded)
 
   bool ok() const { return status == DepositionStatus::complete; }
-  /// One line: status, particles, moves, re-drops, height, packing fraction, time.
+  /// One line: status, particles, moves, re-drops, height, packing fractions, time.
   std::string brief_report() const;
 };
 
@@ -105,6 +145,32 @@ struct DepositionSummary {
 /// cells); about 0.5 s for the 40,000-sphere reference bed (Release, one core).
 DepositionSummary deposit_ballistic(const Eigen::VectorXd& radii, const DepositionOptions& options,
                                     Eigen::Matrix3Xd& positions);
+
+/// The bulk of a deposited bed and its solid fraction (measure_bulk).
+struct BulkMeasure {
+  double gap = 0.0;      ///< distance kept from every boundary, m (gap_radii x mean radius)
+  double radius = 0.0;   ///< the region r <= radius, m (die_radius - gap)
+  double z_lower = 0.0;  ///< ... and z_lower <= z <= z_upper, m (z_lower = gap)
+  double z_upper = 0.0;  ///< surface height - gap, m
+  double surface = 0.0;  ///< height of the free surface, m (see measure_bulk)
+  int centres = 0;       ///< sphere centres inside the region
+  /// Volume of the spheres inside the region (each sphere cut exactly by the planes,
+  /// by the cylinder to about 1e-6 of its volume) over the region's volume. NaN when
+  /// the region is empty.
+  double packing_fraction = 0.0;
+};
+
+/// The solid fraction of the bulk of a bed on the lower punch z = 0 in a die of radius
+/// die_radius (m): the coaxial cylinder gap_radii (> 0) mean radii away from the die
+/// wall, the punch and the free surface (PHYSICS.md section 4's Gap = 4R, with the
+/// mean radius as in the analysis). The free surface of a ballistic bed is rough over
+/// a few diameters, so its highest sphere says little about where the dense bed ends:
+/// its height is the median, over the square columns of side 2 x mean radius inside
+/// the region's radius, of the highest sphere surface with its centre in the column.
+/// Spheres must not overlap (their volumes are added). Throws InputError when the
+/// sizes disagree or an argument is out of range. O(N).
+BulkMeasure measure_bulk(const Eigen::Matrix3Xd& positions, const Eigen::VectorXd& radii,
+                         double die_radius, double gap_radii = 4.0);
 
 /// The end of one drop (drop_sphere).
 struct DropResult {
