@@ -60,8 +60,11 @@ for target in "${targets[@]}"; do
   status=0
   "$build/tests/fuzz/gcm_fuzz_$target" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -max_len="${max_len[$target]}" -print_final_stats=1 \
-    -artifact_prefix="$artifacts" "$corpus" "tests/fuzz/corpus/$target" >"$log" 2>&1 ||
-    status=$?
+    -artifact_prefix="$artifacts" "$corpus" "tests/fuzz/corpus/$target" >"$log" 2>&1 &
+  pid=$!
+  wait "$pid" || status=$?
+  # The target's input files (tests/fuzz/fuzz_input_file.hpp), left behind by a crash.
+  rm -f "/dev/shm/gcm-fuzz-$pid."* "${TMPDIR:-/tmp}/gcm-fuzz-$pid."*
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   took=$(sed -n 's/^stat::.*//; s/^Done \([0-9]*\) runs in \([0-9]*\) second.*/\2/p' "$log" | tail -1)
   summary+=("$target: ${runs:-?} executions in ${took:-?} s, status $status")

@@ -4,17 +4,26 @@
 #include <omp.h>
 
 #include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "bed.hpp"
 #include "gcm/core/error.hpp"
 #include "gcm/io/config_io.hpp"
 #include "gcm/io/frame_io.hpp"
 #include "gcm/io/run_directory.hpp"
+#include "gcm/io/vtk_writer.hpp"
 #include "gcm/solver/compaction.hpp"
 #include "gcm/solver/contact_law.hpp"
 
 namespace gcm::apps {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::vector<Material> materials_of(const SimulationConfig& config) {
   std::vector<Material> materials;
@@ -29,6 +38,99 @@ bool same_physics(SimulationConfig a, SimulationConfig b) {
   return io::config_to_json(a) == io::config_to_json(b);
 }
 
+/// Commits `frame` to the run and, with output.vtk, writes its ParaView files and
+/// rewrites the series. The frame comes first: VTK files are derived data, which
+/// --resume can always rebuild from the frames (restore_vtk_output). Errors name the
+/// step. A failed commit leaves no partial frame under its final name (write_frame is
+/// atomic); when only run.json could not be rewritten, the complete but unlisted frame
+/// file stays, and --resume removes it as after a kill.
+void record_frame(io::RunDirectory& run, const Frame& frame, const io::FrameStatistics& statistics,
+                  bool vtk, const std::vector<Material>& materials) {
+  try {
+    run.commit_frame(frame, statistics);
+  } catch (const IoError& error) {
+    throw IoError(fmt::format("frame of step {} not saved: {}", frame.step, error.what()));
+  }
+  if (!vtk) return;
+  try {
+    io::append_vtk_frame(run, frame, materials);
+  } catch (const IoError& error) {
+    throw IoError(fmt::format("VTK files of step {} not saved: {}", frame.step, error.what()));
+  }
+}
+
+/// True for the names write_vtk_frame and write_vtk_series give (and their temporaries):
+/// only those are ever removed from vtk/, which may also hold a user's own files.
+bool is_vtk_output_name(std::string_view name) {
+  if (name.ends_with(".tmp")) name.remove_suffix(4);
+  if (name == "particles.pvd" || name == "contacts.pvd" || name == "walls.pvd") return true;
+  for (const auto& [prefix, suffix] :
+       {std::pair<std::string_view, std::string_view>{"particles-", ".vtu"},
+        {"contacts-", ".vtu"},
+        {"walls-", ".vtp"}}) {
+    if (name.size() > prefix.size() + suffix.size() && name.starts_with(prefix) &&
+        name.ends_with(suffix)) {
+      const std::string_view digits =
+          name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+      return digits.find_first_not_of("0123456789") == std::string_view::npos;
+    }
+  }
+  return false;
+}
+
+/// Makes vtk/ what an uninterrupted run would have written up to the last recorded
+/// frame. A kill may have come between a frame's commit and its VTK files, or during a
+/// VTK write (a temporary is left), and frames dropped by the resume may have left
+/// their VTK files behind: stray files go, missing ones are written again from the
+/// frames (whose checksums the resume has verified), and the series are rewritten.
+void restore_vtk_output(const io::RunDirectory& run, const std::vector<Material>& materials,
+                        Progress& progress) {
+  std::set<std::string> expected{"particles.pvd", "contacts.pvd", "walls.pvd"};
+  for (const io::FrameRecord& record : run.manifest().frames) {
+    const io::VtkFrameFiles files = io::vtk_frame_files(run.dir(), record.step);
+    for (const fs::path* file : {&files.particles, &files.contacts, &files.walls}) {
+      expected.insert(file->filename().string());
+    }
+  }
+  const fs::path vtk = io::vtk_dir(run.dir());
+  std::error_code error;
+  if (fs::is_directory(vtk, error)) {
+    std::vector<fs::path> strays;
+    fs::directory_iterator entries(vtk, error);
+    if (error) throw IoError(vtk.string() + ": cannot list: " + error.message());
+    for (const fs::directory_entry& entry : entries) {
+      const std::string name = entry.path().filename().string();
+      if (is_vtk_output_name(name) && !expected.contains(name)) strays.push_back(entry.path());
+    }
+    for (const fs::path& stray : strays) {
+      if (!fs::remove(stray, error) && error) {
+        throw IoError(stray.string() + ": cannot remove: " + error.message());
+      }
+      progress.message("removed stray file " + stray.string());
+    }
+  }
+  for (const io::FrameRecord& record : run.manifest().frames) {
+    const io::VtkFrameFiles files = io::vtk_frame_files(run.dir(), record.step);
+    if (fs::exists(files.particles) && fs::exists(files.contacts) && fs::exists(files.walls)) {
+      continue;
+    }
+    io::write_vtk_frame(run.dir(), io::read_frame(run.dir() / record.file), materials);
+    progress.message(fmt::format("wrote the missing VTK files of step {}", record.step));
+  }
+  io::write_vtk_series(run.dir(), run.manifest().frames);
+}
+
+/// Marks the run failed with `reason` as far as the file system allows: "" when run.json
+/// now says so, otherwise why it could not be rewritten (a full disk, say).
+std::string mark_failed(io::RunDirectory& run, const std::string& reason) {
+  try {
+    run.set_status(io::RunStatus::failed, reason);
+    return {};
+  } catch (const std::exception& error) {
+    return error.what();
+  }
+}
+
 }  // namespace
 
 int run_simulation(const SimulationRequest& request, Progress& progress) {
@@ -38,11 +140,11 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
   const int threads = omp_get_max_threads();
   const auto law = solver::make_contact_law(to_string(config.law.type), config.law.nonlocal);
   const std::vector<Material> materials = materials_of(config);
+  const bool vtk = config.output.vtk;
 
   std::optional<io::RunDirectory> run;
-  std::optional<Frame> current;
-  Die bed_die;
-  const bool resuming = request.resume && std::filesystem::exists(io::run_file(request.out));
+  std::optional<Bed> bed;
+  const bool resuming = request.resume && fs::exists(io::run_file(request.out));
   if (resuming) {
     // Compared before RunDirectory::resume, which tidies the directory and rewrites
     // run.json: a refused --resume leaves the run as it was. (The config in run.json never
@@ -61,75 +163,102 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
       return 0;
     }
     run.emplace(std::move(resumed.run));
-    if (const auto last = run->last_step()) {
-      current = io::read_frame(io::frame_path(request.out, *last));
-      const io::FrameRecord& first = run->manifest().frames.front();
-      bed_die = Die{
-          .radius = 0.5 * config.die.diameter, .z_lower = first.z_lower, .z_upper = first.z_upper};
-      progress.message(fmt::format("resuming after step {}", *last));
-    }
-  } else if (std::filesystem::exists(io::run_file(request.out))) {
+  } else if (fs::exists(io::run_file(request.out))) {
     // RunDirectory::create checks this again under the lock; checked here too so that no
     // bed is built for a run that will be refused.
     throw InputError(request.out.string() +
                      ": already holds a run (run.json); continue it with --resume or choose "
                      "another output directory");
   }
-
-  if (!current) {
+  if (!run || !run->last_step()) {
     // The bed and the schedule are checked before the run directory is created: bad input
     // (a malformed packing, a final density below the bed's) leaves nothing behind.
-    const Bed bed = make_bed(config);
-    static_cast<void>(solver::punch_schedule(bed.packing, bed.die, config.compaction));
+    bed = make_bed(config);
+    static_cast<void>(solver::punch_schedule(bed->packing, bed->die, config.compaction));
     if (!run) {
       run.emplace(io::RunDirectory::create(
           request.out, config,
           io::current_provenance(threads,
                                  config.bed.method == BedMethod::ballistic ? config.bed.seed : 0)));
     }
-    progress.message(bed.summary);
-    bed_die = bed.die;
-    current = solver::initial_frame(bed.packing, bed.die, *law, config.solver);
-    run->commit_frame(*current, io::FrameStatistics{});
   }
 
-  Packing packing = current->packing;
-  packing.materials = materials;
-  const std::vector<double> heights = solver::punch_schedule(packing, bed_die, config.compaction);
-  const int steps = static_cast<int>(heights.size()) - 1;
-  for (int step = current->step + 1; step <= steps; ++step) {
-    Frame next;
-    solver::StepReport report;
-    const bool ok = solver::compaction_step(*current, materials, heights[step], *law,
-                                            config.compaction, config.solver, next, report);
-    const solver::EquilibriumSummary& equilibrium = report.equilibrium;
-    if (!ok) {
-      const std::string reason = fmt::format("step {} failed after {} bisections: {} ({})", step,
-                                             config.compaction.max_bisections, equilibrium.message,
-                                             to_string(equilibrium.termination));
-      run->set_status(io::RunStatus::failed, reason);
-      progress.message(reason);
-      return 1;
+  // From here on the run directory exists: whatever stops the run is recorded in it.
+  try {
+    std::optional<Frame> current;
+    Die bed_die;
+    if (resuming && vtk) restore_vtk_output(*run, materials, progress);
+    if (const auto last = run->last_step()) {
+      current = io::read_frame(io::frame_path(request.out, *last));
+      const io::FrameRecord& first = run->manifest().frames.front();
+      bed_die = Die{
+          .radius = 0.5 * config.die.diameter, .z_lower = first.z_lower, .z_upper = first.z_upper};
+      progress.message(fmt::format("resuming after step {}", *last));
+    } else {
+      progress.message(bed->summary);
+      bed_die = bed->die;
+      current = solver::initial_frame(bed->packing, bed->die, *law, config.solver);
+      record_frame(*run, *current, io::FrameStatistics{}, vtk, materials);
     }
-    if (step % config.output.every == 0 || step == steps) {
-      run->commit_frame(next,
-                        io::FrameStatistics{.iterations = equilibrium.iterations,
-                                            .nonlocal_iterations = equilibrium.nonlocal_iterations,
-                                            .seconds = report.seconds});
+
+    Packing packing = current->packing;
+    packing.materials = materials;
+    const std::vector<double> heights = solver::punch_schedule(packing, bed_die, config.compaction);
+    const int steps = static_cast<int>(heights.size()) - 1;
+    for (int step = current->step + 1; step <= steps; ++step) {
+      Frame next;
+      solver::StepReport report;
+      const bool ok = solver::compaction_step(*current, materials, heights[step], *law,
+                                              config.compaction, config.solver, next, report);
+      const solver::EquilibriumSummary& equilibrium = report.equilibrium;
+      if (!ok) {
+        const std::string reason = fmt::format(
+            "step {} failed after {} bisections: {} ({})", step, config.compaction.max_bisections,
+            equilibrium.message, to_string(equilibrium.termination));
+        run->set_status(io::RunStatus::failed, reason);
+        progress.message(reason);
+        return 1;
+      }
+      if (step % config.output.every == 0 || step == steps) {
+        record_frame(*run, next,
+                     io::FrameStatistics{.iterations = equilibrium.iterations,
+                                         .nonlocal_iterations = equilibrium.nonlocal_iterations,
+                                         .seconds = report.seconds},
+                     vtk, materials);
+      }
+      progress.step(StepProgress{.step = step,
+                                 .steps = steps,
+                                 .relative_density = next.relative_density,
+                                 .newton_iterations = equilibrium.iterations,
+                                 .nonlocal_iterations = equilibrium.nonlocal_iterations,
+                                 .residual = equilibrium.residual,
+                                 .step_seconds = report.seconds});
+      current = std::move(next);
     }
-    progress.step(StepProgress{.step = step,
-                               .steps = steps,
-                               .relative_density = next.relative_density,
-                               .newton_iterations = equilibrium.iterations,
-                               .nonlocal_iterations = equilibrium.nonlocal_iterations,
-                               .residual = equilibrium.residual,
-                               .step_seconds = report.seconds});
-    current = std::move(next);
+    progress.finish();
+    run->set_status(io::RunStatus::complete);
+    progress.message(fmt::format("complete: {} steps in {}", steps, request.out.string()));
+    return 0;
+  } catch (const std::exception& error) {
+    // A run stopped by an error (an unwritable frame, a full disk) says so in run.json,
+    // status "failed" with the message, unless the same error keeps run.json from being
+    // rewritten; the message tells which. The error keeps its kind (exit status 2 for
+    // bad input, 1 otherwise).
+    progress.finish();
+    const bool io_error = dynamic_cast<const IoError*>(&error) != nullptr;
+    const std::string unrecorded = mark_failed(*run, error.what());
+    const std::string message =
+        !unrecorded.empty()
+            ? fmt::format("{} (run.json could not be marked failed: {})", error.what(), unrecorded)
+        : io_error ? fmt::format(
+                         "{} (run.json marks the run failed; once there is room or access "
+                         "again, --resume continues it)",
+                         error.what())
+                   : fmt::format("{} (run.json marks the run failed)", error.what());
+    if (dynamic_cast<const InputError*>(&error) != nullptr) throw InputError(message);
+    if (io_error) throw IoError(message);
+    throw std::runtime_error(message);
   }
-  progress.finish();
-  run->set_status(io::RunStatus::complete);
-  progress.message(fmt::format("complete: {} steps in {}", steps, request.out.string()));
-  return 0;
 }
 
 }  // namespace gcm::apps

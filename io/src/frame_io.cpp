@@ -130,6 +130,31 @@ std::string frame_problem(const Frame& frame) {
                          "must be finite and >= 0");
 }
 
+/// An HDF5 session (hdf5_handle.hpp). The first one in the process also turns off
+/// HDF5's exit handler (H5dont_atexit, which only works before the library's first
+/// call). io closes every object it opens (H5Object), so the handler has nothing to
+/// flush, while libhdf5 1.10.8 misbehaves in it after some failed calls: it prints
+/// "HDF5: infinite loop closing library" after a failed H5Fopen (tests/fuzz/README.md)
+/// and crashed after a failed H5Fclose (FrameWriter::image), adding to or replacing the
+/// one-line error of an app. When the call comes too late (the process used HDF5
+/// before io did), the handler stays, which is harmless.
+detail::Hdf5Session hdf5_session() {
+  static const bool exit_handler_off = H5dont_atexit() >= 0;
+  static_cast<void>(exit_handler_off);
+  return detail::Hdf5Session{};
+}
+
+/// Creation properties for the groups or datasets of a frame (`kind` H5P_GROUP_CREATE,
+/// H5P_DATASET_CREATE; H5P_FILE_CREATE for the root group): without object modification
+/// times, which HDF5 stores in every object header by default, so that the same frame
+/// always gives the same bytes and the same checksum in run.json. An invalid object
+/// when HDF5 refuses.
+H5Object untimed_creation_properties(hid_t kind) {
+  H5Object properties(H5Pcreate(kind), H5Pclose);
+  if (!properties.valid() || H5Pset_obj_track_times(properties.get(), false) < 0) return {};
+  return properties;
+}
+
 /// File access properties for frames; an invalid object when HDF5 refuses.
 H5Object file_access_properties() {
   H5Object properties(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
@@ -147,7 +172,10 @@ H5Object file_access_properties() {
 
 class FrameWriter {
  public:
-  explicit FrameWriter(std::filesystem::path file) : file_(std::move(file)) {}
+  explicit FrameWriter(std::filesystem::path file)
+      : file_(std::move(file)),
+        group_properties_(untimed_creation_properties(H5P_GROUP_CREATE)),
+        dataset_properties_(untimed_creation_properties(H5P_DATASET_CREATE)) {}
 
   H5Object checked(hid_t id, H5Object::Closer closer, std::string_view what) const {
     if (id < 0) fail(what);
@@ -192,9 +220,9 @@ class FrameWriter {
     const H5Object space =
         checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
                 "cannot create a dataspace");
-    const H5Object set = checked(
-        H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-        H5Dclose, fmt::format("cannot create dataset '{}'", name));
+    const H5Object set = checked(H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT,
+                                            dataset_properties_.get(), H5P_DEFAULT),
+                                 H5Dclose, fmt::format("cannot create dataset '{}'", name));
     hsize_t elements = 1;
     for (const hsize_t dim : dims) elements *= dim;
     if (elements == 0) return;  // nothing to write; an empty dataset is valid
@@ -219,8 +247,13 @@ class FrameWriter {
         H5Pset_fapl_core(access.get(), kCoreIncrement, /*backing_store=*/false) < 0) {
       fail("cannot create file access properties");
     }
-    H5Object file = checked(H5Fcreate(file_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()),
-                            H5Fclose, "cannot create the file in memory");
+    const H5Object file_properties = untimed_creation_properties(H5P_FILE_CREATE);
+    if (!file_properties.valid() || !group_properties_.valid() || !dataset_properties_.valid()) {
+      fail("cannot create object creation properties");
+    }
+    H5Object file =
+        checked(H5Fcreate(file_.c_str(), H5F_ACC_TRUNC, file_properties.get(), access.get()),
+                H5Fclose, "cannot create the file in memory");
     const hid_t root = file.get();
     attribute(root, "format", std::string(kFormat));
     attribute(root, "format_version", kFormatVersion);
@@ -235,8 +268,8 @@ class FrameWriter {
     attribute(root, "converged", H5T_STD_U8LE, H5T_NATIVE_UCHAR, &converged);
     {
       const H5Object particles =
-          checked(H5Gcreate2(root, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                  "cannot create group 'particles'");
+          checked(H5Gcreate2(root, "particles", H5P_DEFAULT, group_properties_.get(), H5P_DEFAULT),
+                  H5Gclose, "cannot create group 'particles'");
       const Packing& packing = frame.packing;
       const auto n = static_cast<hsize_t>(packing.size());
       // Matrix3Xd is column-major 3 x N: in memory exactly the row-major [N, 3] dataset.
@@ -248,8 +281,8 @@ class FrameWriter {
     }
     {
       const H5Object contacts =
-          checked(H5Gcreate2(root, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                  "cannot create group 'contacts'");
+          checked(H5Gcreate2(root, "contacts", H5P_DEFAULT, group_properties_.get(), H5P_DEFAULT),
+                  H5Gclose, "cannot create group 'contacts'");
       const ContactSet& set = frame.contacts;
       ints(contacts.get(), "i", set.i);
       ints(contacts.get(), "j", set.j);
@@ -271,6 +304,8 @@ class FrameWriter {
 
  private:
   std::filesystem::path file_;
+  H5Object group_properties_;
+  H5Object dataset_properties_;
 };
 
 // ---- reader -------------------------------------------------------------------------
@@ -521,7 +556,7 @@ void write_frame(const std::filesystem::path& file, const Frame& frame) {
   }
   std::string bytes;
   {
-    const detail::Hdf5Session session;
+    const detail::Hdf5Session session = hdf5_session();
     bytes = FrameWriter(file).image(frame);
   }
   // FILE.tmp, fsync, rename; FILE.tmp is removed when the file system refuses.
@@ -535,7 +570,7 @@ Frame read_frame(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file, error)) {
     throw InputError(source + ": not a regular file");
   }
-  const detail::Hdf5Session session;
+  const detail::Hdf5Session session = hdf5_session();
   const htri_t is_hdf5 = H5Fis_hdf5(file.c_str());
   if (is_hdf5 <= 0) {
     const std::string detail = detail::hdf5_error_detail();

@@ -2,14 +2,11 @@
 // frames (every dataset and attribute) and frame records; 1 and 2 threads too (the
 // solver's reductions are summed in fixed chunks, solver/src/reduction.hpp).
 //
-// Frame FILES are not byte-identical across runs: HDF5 stores a modification time in
-// each object header (H5Pset_obj_track_times defaults to on), so the SHA-256 checksums in
-// run.json differ between otherwise identical runs. FrameFilesDifferOnlyInTimestamps pins
-// that down: every differing byte lies in a 4-byte word that reads as a recent Unix time
-// in both files, so nothing else (uninitialised padding, say) varies.
+// Frame FILES are byte-identical as well, so their SHA-256 checksums in run.json agree
+// between runs: the writer turns off HDF5's object modification times (io/src/frame_io.cpp),
+// which would otherwise differ between runs made in different seconds.
 #include <gtest/gtest.h>
 
-#include <ctime>
 #include <string>
 
 #include "gcm/io/run_manifest.hpp"
@@ -29,30 +26,6 @@ fs::path run(const fs::path& dir, const std::string& name, const std::string& co
   const Outcome outcome = run_simulate(args, dir / "logs", 120s);
   EXPECT_TRUE(outcome.exited && outcome.exit_code == 0) << outcome.describe();
   return out;
-}
-
-/// "" when two files of equal size differ only in 4-byte little-endian words that read
-/// as a Unix time from the last two days in both (HDF5 object modification times).
-std::string non_timestamp_difference(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return fmt::format("sizes {} and {}", a.size(), b.size());
-  const auto now = static_cast<std::int64_t>(std::time(nullptr));
-  const auto is_recent_time = [&](const std::string& bytes, std::size_t at) {
-    if (at + 4 > bytes.size()) return false;
-    std::int64_t value = 0;
-    for (int k = 3; k >= 0; --k) {
-      value = value * 256 + static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(k)]);
-    }
-    return value > now - 2 * 86400 && value <= now + 60;
-  };
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a[k] == b[k]) continue;
-    bool explained = false;
-    for (std::size_t start = k >= 3 ? k - 3 : 0; start <= k && !explained; ++start) {
-      explained = is_recent_time(a, start) && is_recent_time(b, start);
-    }
-    if (!explained) return fmt::format("byte {} is not part of a timestamp", k);
-  }
-  return {};
 }
 
 TEST(Determinism, RepeatedRunsAreBitIdentical) {
@@ -84,23 +57,21 @@ TEST(Determinism, OtherSeedGivesOtherBed) {
   EXPECT_NE(run_difference(a, b), "");
 }
 
-TEST(Determinism, FrameFilesDifferOnlyInTimestamps) {
+TEST(Determinism, FrameFilesAreByteIdentical) {
   const ScratchDir scratch;
   const std::string config = ballistic_config(150, 3, 5);
   const fs::path a = run(scratch.path(), "a", config);
-  std::this_thread::sleep_for(1100ms);  // a later second, so that timestamps differ
+  std::this_thread::sleep_for(1100ms);  // a later second: stored times would differ
   const fs::path b = run(scratch.path(), "b", config);
-  const io::RunManifest manifest = io::read_run(a);
-  int identical = 0;
-  for (const io::FrameRecord& record : manifest.frames) {
-    const std::string bytes_a = read_bytes(a / record.file);
-    const std::string bytes_b = read_bytes(b / record.file);
-    identical += bytes_a == bytes_b ? 1 : 0;
-    EXPECT_EQ(non_timestamp_difference(bytes_a, bytes_b), "") << record.file;
+  const io::RunManifest manifest_a = io::read_run(a);
+  const io::RunManifest manifest_b = io::read_run(b);
+  ASSERT_EQ(manifest_a.frames.size(), 4u);
+  ASSERT_EQ(manifest_b.frames.size(), 4u);
+  for (std::size_t k = 0; k < manifest_a.frames.size(); ++k) {
+    const io::FrameRecord& record = manifest_a.frames[k];
+    EXPECT_TRUE(read_bytes(a / record.file) == read_bytes(b / record.file)) << record.file;
+    EXPECT_EQ(record.checksum, manifest_b.frames[k].checksum) << record.file;
   }
-  std::cout << identical << " of " << manifest.frames.size()
-            << " frame files byte-identical across runs\n";
-  RecordProperty("byte_identical_frames", identical);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 //     uninterrupted run, and after every kill the run directory is consistent (run.json
 //     parses, every frame it lists has its checksum);
 //   - two runs into one directory at once: the second is refused (lock);
+//   - a frame that cannot be written mid-run: one-line error, exit status 1, run.json
+//     "failed" with the message, the earlier frames intact; --resume then completes;
 //   - a read-only output directory and a full disk (tmpfs mounts; skipped when mounting is
 //     not permitted): one-line error, exit status 1, complete frames intact, and after
 //     the disk is freed --resume completes the run;
@@ -11,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <random>
@@ -98,12 +101,9 @@ TEST(KillResume, RandomKillsEndBitIdenticalToUninterruptedRun) {
   // frame writes throughout the run.
   const double span = std::max(reference_outcome.seconds, 0.05);
   const auto total_frames = static_cast<double>(io::read_run(reference).frames.size());
-  const auto remaining = [&](const fs::path& out) {
-    if (crash_consistency_problem(out).empty() && fs::exists(out / "run.json")) {
-      const auto done = static_cast<double>(io::read_run(out).frames.size());
-      return span * (1.0 - done / total_frames);
-    }
-    return span;
+  const auto frames_done = [&](const fs::path& out) -> double {
+    if (!fs::exists(out / "run.json") || !crash_consistency_problem(out).empty()) return 0.0;
+    return static_cast<double>(io::read_run(out).frames.size());
   };
   // What every attempt costs before it can make progress: start-up, checking the frames
   // on resume. Measured as a --resume of a copy of the complete run.
@@ -125,10 +125,14 @@ TEST(KillResume, RandomKillsEndBitIdenticalToUninterruptedRun) {
     ASSERT_LT(std::chrono::steady_clock::now(), deadline)
         << "only " << kills << " kills in the time budget";
     const fs::path out = scratch / ("killed-" + std::to_string(rounds++));
+    // Up to 10 % beyond the estimate, so that some runs are left to finish; more after a
+    // kill that cost a frame nothing (single steps can take several times the average).
+    double stretch = 1.1;
     for (int attempt = 0;; ++attempt) {
       ASSERT_LT(attempt, 400) << "the run makes no progress between kills";
-      // Up to 10 % beyond the estimate, so that some runs are left to finish.
-      const double delay = uniform(random) * 1.1 * (start_up + remaining(out));
+      const double before = frames_done(out);
+      const double remaining = span * (1.0 - before / total_frames);
+      const double delay = uniform(random) * stretch * (start_up + remaining);
       const bool stale_temporary = has_temporary(out);
       Process process(resume_args(config, out, attempt), scratch / "logs");
       std::this_thread::sleep_for(std::chrono::duration<double>(delay));
@@ -137,6 +141,7 @@ TEST(KillResume, RandomKillsEndBitIdenticalToUninterruptedRun) {
         if (!stale_temporary && has_temporary(out)) ++kills_during_writes;
         const std::string problem = crash_consistency_problem(out);
         ASSERT_TRUE(problem.empty()) << "after kill " << kills << ": " << problem;
+        stretch = frames_done(out) > before ? 1.1 : stretch * 1.3;
         continue;
       }
       const Outcome outcome = process.wait();
@@ -286,6 +291,81 @@ TEST(Lock, SimultaneousStartsOneWins) {
     EXPECT_EQ(run_integrity_problem(out), "");
     EXPECT_EQ(run_difference(reference, out), "");
   }
+}
+
+/// The highest step whose frame file is in dir/frames under its final name; -1 if none.
+int last_frame_on_disk(const fs::path& dir) {
+  int last = -1;
+  for (const auto& entry : fs::directory_iterator(dir / "frames")) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("frame-") && name.ends_with(".h5")) {
+      last = std::max(last, std::stoi(name.substr(6, name.size() - 9)));
+    }
+  }
+  return last;
+}
+
+// A frame that cannot be written in the middle of a run (a directory in the way of its
+// final name: the rename fails, as it does on a disk gone bad, and this needs neither
+// root nor a mount): exit status 1 and one line naming the step, the file and the
+// cause; run.json says "failed" with that message and lists exactly the frames before,
+// each intact and identical to an uninterrupted run's; nothing half-written is left.
+// With the obstacle gone, --resume completes the run as if nothing had happened.
+TEST(WriteFailure, UnwritableFrameMarksTheRunFailedAndKeepsEarlierFrames) {
+  const ScratchDir scratch;
+  const fs::path config = write_config(scratch.path(), "config.json", ballistic_config(150, 40));
+  const fs::path reference = reference_run(scratch.path(), config);
+  const fs::path out = scratch / "run";
+  Process process({"--config", config.string(), "--out", out.string(), "--quiet"},
+                  scratch / "logs");
+  // Frozen after a few frames, so that the obstacle lands ahead of the writer: the frame
+  // after the last one on disk may be in the making, the one after that is not.
+  ASSERT_TRUE(wait_for_file(process, out / "frames" / "frame-000003.h5"))
+      << process.wait().describe();
+  process.signal(SIGSTOP);
+  const int failing = last_frame_on_disk(out) + 2;
+  ASSERT_LE(failing, 40) << "the run ended before it could be stopped";
+  const fs::path obstacle = io::frame_path(out, failing);
+  fs::create_directory(obstacle);
+  process.signal(SIGCONT);
+  const Outcome outcome = process.wait();
+
+  EXPECT_TRUE(outcome.exited && outcome.exit_code == 1) << outcome.describe();
+  EXPECT_EQ(line_count(outcome.err), 1) << outcome.describe();
+  for (const std::string& part :
+       {fmt::format("gcm-simulate: error: frame of step {} not saved: ", failing),
+        obstacle.string(), std::string("Is a directory"),
+        std::string("run.json marks the run failed")}) {
+    EXPECT_NE(outcome.err.find(part), std::string::npos) << part << "\n" << outcome.describe();
+  }
+  const io::RunManifest manifest = io::read_run(out);
+  EXPECT_EQ(manifest.status, io::RunStatus::failed);
+  EXPECT_NE(manifest.message.find(fmt::format("frame of step {} not saved", failing)),
+            std::string::npos)
+      << manifest.message;
+  EXPECT_NE(manifest.message.find("Is a directory"), std::string::npos) << manifest.message;
+  ASSERT_EQ(manifest.frames.size(), static_cast<std::size_t>(failing));
+  EXPECT_EQ(crash_consistency_problem(out), "");
+  EXPECT_FALSE(has_temporary(out));
+  const io::RunManifest expected = io::read_run(reference);
+  for (int step = 0; step < failing; ++step) {
+    const io::FrameRecord& record = manifest.frames[static_cast<std::size_t>(step)];
+    EXPECT_EQ(record.step, step);
+    EXPECT_EQ(record.checksum, expected.frames[static_cast<std::size_t>(step)].checksum)
+        << record.file << " differs from the uninterrupted run's";
+    EXPECT_EQ(frame_difference(io::read_frame(out / record.file),
+                               io::read_frame(reference / record.file)),
+              "")
+        << record.file;
+  }
+
+  fs::remove(obstacle);
+  const Outcome resumed =
+      run_simulate({"--config", config.string(), "--out", out.string(), "--resume", "--quiet"},
+                   scratch / "logs");
+  EXPECT_TRUE(resumed.exited && resumed.exit_code == 0) << resumed.describe();
+  EXPECT_EQ(run_integrity_problem(out), "");
+  EXPECT_EQ(run_difference(reference, out), "");
 }
 
 /// A tmpfs mounted on a directory for the lifetime of the object. Tests run as root in

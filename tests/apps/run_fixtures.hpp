@@ -84,10 +84,11 @@ inline std::string frame_difference(const Frame& a, const Frame& b) {
   return {};
 }
 
-/// "" when the frame records agree in everything but the wall-clock seconds and the
-/// checksum (HDF5 files embed object modification times, see determinism_test.cpp).
+/// "" when the frame records agree in everything but the wall-clock seconds; equal
+/// checksums mean byte-identical frame files (see determinism_test.cpp).
 inline std::string record_difference(const io::FrameRecord& a, const io::FrameRecord& b) {
   if (a.step != b.step || a.file != b.file) return fmt::format("step {} vs {}", a.step, b.step);
+  if (a.checksum != b.checksum) return fmt::format("step {}: checksums differ", a.step);
   const bool same = same_bits(a.relative_density, b.relative_density) &&
                     same_bits(a.z_lower, b.z_lower) && same_bits(a.z_upper, b.z_upper) &&
                     same_bits(a.upper_punch_force, b.upper_punch_force) &&

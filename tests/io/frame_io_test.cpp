@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <bit>
+#include <chrono>
 #include <cstdint>
+#include <ctime>
 #include <random>
 #include <thread>
 
@@ -121,6 +123,26 @@ TEST(FrameFile, RoundTripIsBitExact) {
   Frame again = read_frame(file);
   expect_same_frame(frame, again);
   EXPECT_TRUE(again.packing.materials.empty()) << "materials live in run.json, not in frames";
+}
+
+// The same frame gives the same bytes whenever it is written: run.json's checksums then
+// identify a frame's content, and runs with the same config and seed have the same
+// checksums. HDF5 stores object modification times, in whole seconds, unless told not
+// to, so the second write comes in a later second than the first.
+TEST(FrameFile, SameFrameWrittenLaterGivesTheSameBytes) {
+  const ScratchDir dir;
+  const Frame frame = sample_frame();
+  write_frame(dir / "first.h5", frame);
+  const std::time_t written = std::time(nullptr);
+  while (std::time(nullptr) <= written) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  write_frame(dir / "second.h5", frame);
+  const std::string first = testing::read_bytes(dir / "first.h5");
+  ASSERT_FALSE(first.empty());
+  EXPECT_TRUE(first == testing::read_bytes(dir / "second.h5")) << "the files differ";
+  EXPECT_EQ(file_checksum(dir / "first.h5"), file_checksum(dir / "second.h5"));
+  // The file read back and written again is the same file, too.
+  write_frame(dir / "again.h5", read_frame(dir / "first.h5"));
+  EXPECT_TRUE(first == testing::read_bytes(dir / "again.h5")) << "the rewritten file differs";
 }
 
 TEST(FrameFile, EmptyContactsAndEmptyPackingRoundTrip) {

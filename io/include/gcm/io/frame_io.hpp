@@ -29,9 +29,11 @@ namespace gcm::io {
 
 /// Writes `frame` to `file` atomically: the data go to FILE.tmp, which is closed,
 /// fsync'ed and renamed to FILE, so FILE is never a partial frame and a previous FILE
-/// survives a failed write. O(N + M). Throws IoError when the file system refuses
-/// (FILE.tmp is then removed) and std::invalid_argument for an invalid frame (a bug in
-/// the caller; such a frame could not be read back).
+/// survives a failed write. The bytes depend on the frame only (HDF5's object
+/// modification times are off): equal frames give equal files, so the run.json
+/// checksums of two runs can be compared. O(N + M). Throws IoError when the file system
+/// refuses (FILE.tmp is then removed) and std::invalid_argument for an invalid frame (a
+/// bug in the caller; such a frame could not be read back).
 void write_frame(const std::filesystem::path& file, const Frame& frame);
 
 /// Reads and validates a frame file. Throws InputError naming the file and the attribute
