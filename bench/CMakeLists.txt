@@ -3,3 +3,8 @@ find_package(benchmark REQUIRED)
 add_executable(gcm_micro_bench micro_bench.cpp)
 target_link_libraries(gcm_micro_bench PRIVATE gcm::solver benchmark::benchmark OpenMP::OpenMP_CXX)
 gcm_set_warnings(gcm_micro_bench)
+
+# Replays one load step of a run (solver tuning on the steps that matter).
+add_executable(gcm-step-replay step_replay.cpp)
+target_link_libraries(gcm-step-replay PRIVATE gcm::solver gcm::io fmt::fmt OpenMP::OpenMP_CXX)
+gcm_set_warnings(gcm-step-replay)

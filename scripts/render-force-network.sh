@@ -1,20 +1,34 @@
 #!/usr/bin/env bash
 # Renders the strong force network of a run as a PNG, headless, with ParaView's pvbatch
 # (Debian packages paraview, python3-paraview and, without a display, xvfb).
-# Usage: scripts/render-force-network.sh RUN_DIR OUT.png [--rho 0.8] [--ratio 2.5]
-#                                        [--width 1000] [--all-contacts]
-# Exports RUN_DIR/vtk first (gcm-export-vtk) when the run has no VTK series yet.
+# Usage: scripts/render-force-network.sh RUN_DIR OUT.png [--rho 0.8] [--rho-tolerance 0.01]
+#            [--ratio 2.5] [--width 1000] [--wall-contacts] [--all-spheres]
+# Exports RUN_DIR/vtk first (gcm-export-vtk: $GCM_EXPORT_VTK, PATH or build/release) when
+# the run has no VTK series yet. pvbatch: $PVBATCH or PATH. Fails (non-zero, a message on
+# stderr) without pvbatch, without a frame within --rho-tolerance of --rho, or when that
+# frame carries no contact above the ratio; scripts/render-force-network.py --help.
 set -euo pipefail
+usage() { sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//' >&2; }
 if (($# < 2)); then
-  sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//' >&2
+  usage
   exit 2
 fi
 here=$(cd "$(dirname "$0")" && pwd)
 run_dir=$1
 out=$2
 shift 2
+say() { echo "render-force-network: $*" >&2; }
 if [[ ! -f "$run_dir/run.json" ]]; then
-  echo "render-force-network: $run_dir: no run.json (not a run directory)" >&2
+  say "$run_dir: no run.json (not a run directory)"
+  exit 2
+fi
+if [[ ! -d "$(dirname "$out")" ]]; then
+  say "$out: the directory $(dirname "$out") does not exist"
+  exit 2
+fi
+pvbatch=${PVBATCH:-pvbatch}
+if ! command -v "$pvbatch" >/dev/null; then
+  say "pvbatch not found (apt-get install paraview python3-paraview, or set PVBATCH)"
   exit 2
 fi
 if [[ ! -f "$run_dir/vtk/contacts.pvd" ]]; then
@@ -26,14 +40,10 @@ if [[ ! -f "$run_dir/vtk/contacts.pvd" ]]; then
     exporter=$here/../build/release/apps/gcm-export-vtk
   fi
   if [[ -z $exporter ]]; then
-    echo "render-force-network: gcm-export-vtk not found (build it, or set GCM_EXPORT_VTK)" >&2
+    say "$run_dir has no vtk/ and gcm-export-vtk was not found (build it, or set GCM_EXPORT_VTK)"
     exit 2
   fi
   "$exporter" "$run_dir"
-fi
-if ! command -v pvbatch >/dev/null; then
-  echo "render-force-network: pvbatch not found (apt-get install paraview python3-paraview)" >&2
-  exit 2
 fi
 # Debian's pvbatch renders through X (no EGL/OSMesa build): without a display it aborts
 # with "bad X server connection", so it then runs on a private Xvfb. -noreset matters: an
@@ -43,10 +53,10 @@ fi
 # -displayfd picks a free display and reports it once the server accepts connections.
 # 24-bit depth, for the colour map.
 if [[ -n ${DISPLAY:-} ]]; then
-  exec pvbatch "$here/render-force-network.py" "$run_dir" "$out" "$@"
+  exec "$pvbatch" "$here/render-force-network.py" "$run_dir" "$out" "$@"
 fi
 if ! command -v Xvfb >/dev/null; then
-  echo "render-force-network: no DISPLAY and no Xvfb (apt-get install xvfb)" >&2
+  say "no DISPLAY and no Xvfb (apt-get install xvfb)"
   exit 2
 fi
 scratch=$(mktemp -d)
@@ -57,15 +67,17 @@ trap 'kill "$xvfb_pid" 2>/dev/null; wait "$xvfb_pid" 2>/dev/null; rm -rf "$scrat
 for ((tries = 0; tries < 150; ++tries)); do
   [[ -s $scratch/display ]] && break
   if ! kill -0 "$xvfb_pid" 2>/dev/null; then
-    echo "render-force-network: Xvfb did not start:" >&2
+    say "Xvfb did not start:"
     cat "$scratch/xvfb.log" >&2
     exit 1
   fi
   sleep 0.2
 done
 if [[ ! -s $scratch/display ]]; then
-  echo "render-force-network: Xvfb not ready after 30 s" >&2
+  say "Xvfb not ready after 30 s"
   exit 1
 fi
-DISPLAY=:$(head -n 1 "$scratch/display") pvbatch "$here/render-force-network.py" "$run_dir" \
-  "$out" "$@"
+status=0
+DISPLAY=:$(head -n 1 "$scratch/display") "$pvbatch" "$here/render-force-network.py" "$run_dir" \
+  "$out" "$@" || status=$?
+exit "$status"

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -44,6 +45,26 @@ void predict(EquilibriumState& state, double z_upper) {
   state.die.z_upper = z_upper;
 }
 
+// The frame met the absolute force floor (as solve_equilibrium measures it, with the
+// mean E and R of `packing`): it carried no load, it is below jamming.
+bool unloaded(const Frame& frame, const Packing& packing, const EquilibriumOptions& options) {
+  const ContactSet& contacts = frame.contacts;
+  double total = 0.0;
+  int active = 0;
+  for (int k = 0; k < contacts.size(); ++k) {
+    if (contacts.force[k] > 0.0) {
+      total += contacts.force[k];
+      ++active;
+    }
+  }
+  double modulus = 0.0;
+  for (int p = 0; p < packing.size(); ++p) modulus += packing.material_of(p).young_modulus;
+  modulus /= std::max(packing.size(), 1);
+  const double radius = packing.radii.mean();
+  const double floor = options.absolute_force_floor * modulus * radius * radius;
+  return active == 0 || options.force_tolerance * total / active <= floor;
+}
+
 void accumulate(EquilibriumSummary& total, const EquilibriumSummary& part) {
   const EquilibriumSummary sum = total;
   total = part;
@@ -52,6 +73,8 @@ void accumulate(EquilibriumSummary& total, const EquilibriumSummary& part) {
   total.linear_iterations += sum.linear_iterations;
   total.nonlocal_iterations += sum.nonlocal_iterations;
   total.neighbour_rebuilds += sum.neighbour_rebuilds;
+  total.relaxation_phases += sum.relaxation_phases;
+  total.relaxation_iterations += sum.relaxation_iterations;
   total.seconds += sum.seconds;
   total.seconds_linear += sum.seconds_linear;
   total.seconds_nonlocal += sum.seconds_nonlocal;
@@ -141,6 +164,7 @@ bool compaction_step(const Frame& previous, const std::vector<Material>& materia
     report.substeps = substeps;
     EquilibriumState state(packing, previous.die, law, equilibrium);
     warm_start(previous, state);
+    state.unloaded = unloaded(previous, packing, equilibrium);
     EquilibriumSummary total;
     bool ok = true;
     for (int sub = 1; sub <= substeps && ok; ++sub) {

@@ -18,6 +18,11 @@ using Clock = std::chrono::steady_clock;
 // relaxation phase starts.
 constexpr int kStallSteps = 5;
 
+// The harmonic relaxation of a packing below jamming: at most this many FIRE
+// iterations, the law's criterion checked every kCheckEvery.
+constexpr int kSurrogateIterations = 5000;
+constexpr int kCheckEvery = 10;
+
 // The Newton model: the exact stiffness on the load-bearing backbone, the convex one
 // at particles with fewer than four contacts (see Stiffness::backbone). The exact
 // model everywhere stops CG at the first unstable particle; the convex one everywhere
@@ -244,15 +249,17 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     summary.seconds = seconds_since(start);
     return summary;
   };
-  auto measure = [&]() {
-    summary.max_net_force = state.mechanics.max_net_force();
-    summary.mean_contact_force = state.mechanics.mean_contact_force;
+  // The criterion is always the law's forces, whatever a phase minimises.
+  auto measure_of = [&](const Mechanics& mechanics) {
+    summary.max_net_force = mechanics.max_net_force();
+    summary.mean_contact_force = mechanics.mean_contact_force;
     summary.force_threshold = std::max(options.force_tolerance * summary.mean_contact_force, floor);
     summary.floor_criterion = summary.force_threshold == floor;
     summary.residual = summary.mean_contact_force > 0.0
                            ? summary.max_net_force / summary.mean_contact_force
                            : (summary.max_net_force > 0.0 ? INFINITY : 0.0);
   };
+  auto measure = [&]() { measure_of(state.mechanics); };
 
   refresh_network(state, summary);
   if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
@@ -277,7 +284,10 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   // Each phase aims 10x lower than the last: if Newton keeps stalling, FIRE alone
   // finishes the solve.
   double relaxation_target = options.relaxation_target;
-  auto relax = [&]() -> bool {
+  Mechanics law_mechanics;
+  auto relax = [&](Potential potential) -> bool {
+    const bool surrogate = potential == Potential::harmonic;
+    int budget = surrogate ? std::min(kSurrogateIterations, relaxation_budget) : relaxation_budget;
     const int particles = state.network.particle_count();
     Eigen::VectorXd mass = local_stiffness(state.network, state.mechanics);
     constexpr double kStep = 0.1, kMaxStep = 0.5, kMinStep = 0.005, kAlpha = 0.25;
@@ -286,7 +296,8 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     int positive = 0;
     Eigen::VectorXd velocity = Eigen::VectorXd::Zero(3 * particles);
     auto x = [&]() { return Eigen::Map<Eigen::VectorXd>(state.positions.data(), 3 * particles); };
-    while (relaxation_budget > 0) {
+    while (budget > 0) {
+      --budget;
       --relaxation_budget;
       ++summary.relaxation_iterations;
       const Eigen::VectorXd force = flat(state.mechanics.net_force);
@@ -314,6 +325,19 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       }
       x() += dt * velocity;
       refresh_network(state, summary);
+      if (surrogate) {
+        // gNL stays frozen; the law's criterion is checked every kCheckEvery steps.
+        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics,
+                           potential);
+        mass = mass.cwiseMax(local_stiffness(state.network, state.mechanics));
+        if (!std::isfinite(state.mechanics.max_net_force())) return false;
+        if (summary.relaxation_iterations % kCheckEvery == 0) {
+          evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, law_mechanics);
+          measure_of(law_mechanics);
+          if (summary.max_net_force <= summary.force_threshold) break;
+        }
+        continue;
+      }
       if (!solve_nonlocal().converged) return false;
       evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
       measure();
@@ -324,11 +348,33 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         break;
       }
     }
-    relaxation_target *= 0.1;
+    if (!surrogate) relaxation_target *= 0.1;
     evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
     measure();
     return true;
   };
+
+  // A packing that carried no load before the punch moved (below jamming) first
+  // relaxes on the harmonic surrogate (mechanics.hpp, Potential): its stiffness does
+  // not vanish at contact, so the overlaps the move created go about twice as fast as
+  // on the Hertz energy (measured on the paper's 40,000-sphere bed below jamming), and
+  // a packing without overlaps is the Hertz equilibrium there. Jammed packings go
+  // straight to Newton.
+  if (state.unloaded && summary.max_net_force > summary.force_threshold) {
+    evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics,
+                       Potential::harmonic);
+    if (!relax(Potential::harmonic)) {
+      return finish(Termination::non_finite, "NaN or Inf in the positions or forces");
+    }
+    // gNL was frozen: the criterion holds only at the refreshed gNL.
+    if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
+      evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+      measure();
+      return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
+    }
+    evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+    measure();
+  }
 
   Mechanics trial;
   Eigen::Matrix3Xd trial_positions;
@@ -449,7 +495,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     }
     if (stalled >= kStallSteps && relaxation_budget > 0) {
       ++summary.relaxation_phases;
-      if (!relax()) {
+      if (!relax(Potential::hertz)) {
         return finish(std::isfinite(summary.max_net_force) ? Termination::no_nonlocal_equilibrium
                                                            : Termination::non_finite,
                       "relaxation failed: no nonlocal equilibrium or non-finite forces");

@@ -1,5 +1,7 @@
 #include "gcm/solver/mechanics.hpp"
 
+#include <algorithm>
+
 #include "gcm/solver/hertz.hpp"
 #include "reduction.hpp"
 
@@ -9,8 +11,18 @@ double Mechanics::max_net_force() const {
   return net_force.cols() == 0 ? 0.0 : net_force.colwise().norm().maxCoeff();
 }
 
+namespace {
+
+// Sums over the contacts of one chunk (reduction.hpp: chunks make them deterministic).
+struct ChunkSums {
+  double energy = 0.0, lower = 0.0, upper = 0.0, wall = 0.0, total = 0.0;
+  int active = 0;
+};
+
+}  // namespace
+
 void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
-                        Stiffness stiffness, Mechanics& mechanics) {
+                        Stiffness stiffness, Mechanics& mechanics, Potential potential) {
   const bool with_stiffness = stiffness != Stiffness::none;
   const int contacts = network.size();
   const int particles = network.particle_count();
@@ -22,12 +34,64 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     mechanics.block.clear();
   }
 
+  // One pass for the forces and every sum over contacts.
+  const int chunks = (contacts + detail::kChunk - 1) / detail::kChunk;
+  std::vector<ChunkSums> partial(static_cast<std::size_t>(chunks));
 #pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
-  for (int c = 0; c < contacts; ++c) {
-    const double delta = network.gap[c] + nonlocal[c];
-    mechanics.force[c] = hertz_force(network.hertz[c], delta);
-    mechanics.slope[c] = hertz_force_derivative(network.hertz[c], delta);
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    ChunkSums sums;
+    const int end = std::min(contacts, (chunk + 1) * detail::kChunk);
+    for (int c = chunk * detail::kChunk; c < end; ++c) {
+      const double delta = network.gap[c] + nonlocal[c];
+      double force = 0.0, slope = 0.0, energy = 0.0;
+      if (delta > 0.0) {
+        if (potential == Potential::hertz) {
+          force = hertz_force(network.hertz[c], delta);
+          slope = hertz_force_derivative(network.hertz[c], delta);
+          energy = 0.4 * force * delta;
+        } else {
+          slope = harmonic_stiffness(network.hertz[c], network.reduced_radius[c]);
+          force = slope * delta;
+          energy = 0.5 * force * delta;
+        }
+        sums.energy += energy;
+        sums.total += force;
+        ++sums.active;
+        switch (network.second[c]) {
+          case kLowerPunch:
+            sums.lower += force;
+            break;
+          case kUpperPunch:
+            sums.upper += force;
+            break;
+          case kDieWall:
+            sums.wall += force;
+            break;
+          default:
+            break;
+        }
+      }
+      mechanics.force[c] = force;
+      mechanics.slope[c] = slope;
+    }
+    partial[chunk] = sums;
   }
+  ChunkSums sums;
+  for (const ChunkSums& part : partial) {
+    sums.energy += part.energy;
+    sums.lower += part.lower;
+    sums.upper += part.upper;
+    sums.wall += part.wall;
+    sums.total += part.total;
+    sums.active += part.active;
+  }
+  mechanics.energy = sums.energy;
+  mechanics.lower_punch_force = sums.lower;
+  mechanics.upper_punch_force = sums.upper;
+  mechanics.die_wall_force = sums.wall;
+  mechanics.active_contacts = sums.active;
+  mechanics.mean_contact_force = sums.active > 0 ? sums.total / sums.active : 0.0;
+
   // A frictionless sphere with fewer than four contacts cannot carry load in stable
   // equilibrium: the backbone model keeps the geometric term only between spheres
   // that can.
@@ -41,33 +105,34 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
       }
     }
   }
+  if (with_stiffness) {
 #pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
-  for (int c = 0; c < contacts; ++c) {
-    const double p = mechanics.force[c];
-    const double slope = mechanics.slope[c];
-    if (!with_stiffness) continue;
-    const Eigen::Vector3d& n = network.normal[c];
-    const Eigen::Matrix3d nn = n * n.transpose();
-    Eigen::Matrix3d& block = mechanics.block[c];
-    switch (network.second[c]) {
-      case kLowerPunch:
-      case kUpperPunch:
-        block = slope * nn;
-        break;
-      case kDieWall: {
-        Eigen::Matrix3d tangential = Eigen::Matrix3d::Zero();
-        tangential(0, 0) = tangential(1, 1) = 1.0;
-        tangential -= nn;
-        block = slope * nn + (p / network.distance[c]) * tangential;
-        break;
-      }
-      default:
-        block = slope * nn;
-        if (stiffness == Stiffness::exact ||
-            (stiffness == Stiffness::backbone && active_count[network.first[c]] >= 4 &&
-             active_count[network.second[c]] >= 4)) {
-          block -= (p / network.distance[c]) * (Eigen::Matrix3d::Identity() - nn);
+    for (int c = 0; c < contacts; ++c) {
+      const double p = mechanics.force[c];
+      const double slope = mechanics.slope[c];
+      const Eigen::Vector3d& n = network.normal[c];
+      const Eigen::Matrix3d nn = n * n.transpose();
+      Eigen::Matrix3d& block = mechanics.block[c];
+      switch (network.second[c]) {
+        case kLowerPunch:
+        case kUpperPunch:
+          block = slope * nn;
+          break;
+        case kDieWall: {
+          Eigen::Matrix3d tangential = Eigen::Matrix3d::Zero();
+          tangential(0, 0) = tangential(1, 1) = 1.0;
+          tangential -= nn;
+          block = slope * nn + (p / network.distance[c]) * tangential;
+          break;
         }
+        default:
+          block = slope * nn;
+          if (stiffness == Stiffness::exact ||
+              (stiffness == Stiffness::backbone && active_count[network.first[c]] >= 4 &&
+               active_count[network.second[c]] >= 4)) {
+            block -= (p / network.distance[c]) * (Eigen::Matrix3d::Identity() - nn);
+          }
+      }
     }
   }
 
@@ -75,26 +140,11 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
 #pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
   for (int p = 0; p < particles; ++p) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int c : network.contacts_of(p)) sum -= mechanics.force[c] * network.direction(c, p);
+    for (int c : network.contacts_of(p)) {
+      if (mechanics.force[c] != 0.0) sum -= mechanics.force[c] * network.direction(c, p);
+    }
     mechanics.net_force.col(p) = sum;
   }
-
-  mechanics.energy = detail::deterministic_sum(contacts, [&](int c) {
-    return hertz_energy(network.hertz[c], network.gap[c] + nonlocal[c]);
-  });
-  auto wall_sum = [&](int wall) {
-    return detail::deterministic_sum(
-        contacts, [&](int c) { return network.second[c] == wall ? mechanics.force[c] : 0.0; });
-  };
-  mechanics.lower_punch_force = wall_sum(kLowerPunch);
-  mechanics.upper_punch_force = wall_sum(kUpperPunch);
-  mechanics.die_wall_force = wall_sum(kDieWall);
-  const double total =
-      detail::deterministic_sum(contacts, [&](int c) { return mechanics.force[c]; });
-  int active = 0;
-  for (int c = 0; c < contacts; ++c) active += mechanics.force[c] > 0.0 ? 1 : 0;
-  mechanics.active_contacts = active;
-  mechanics.mean_contact_force = active > 0 ? total / active : 0.0;
 }
 
 void apply_hessian(const ContactNetwork& network, const Mechanics& mechanics,

@@ -226,6 +226,57 @@ TEST_P(LawContract, NoForceWithoutOverlap) {
   EXPECT_EQ(state.mechanics.max_net_force(), 0.0);
 }
 
+// The harmonic surrogate the solver relaxes on below jamming (Potential::harmonic):
+// P = k delta with k = harmonic_stiffness, energy k delta^2 / 2, and its stiffness
+// blocks and forces are the derivatives of its energy (central differences, step
+// 1e-6 R: truncation and round-off near 1e-9, as in V8).
+TEST(HarmonicSurrogate, ForcesAndStiffnessAreDerivativesOfItsEnergy) {
+  const auto law = make_contact_law("hertz");
+  const SmallCluster cluster = small_cluster();
+  EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
+  Mechanics harmonic;
+  evaluate_mechanics(state.network, state.nonlocal, Stiffness::exact, harmonic,
+                     Potential::harmonic);
+  ASSERT_GE(harmonic.active_contacts, 4);
+  double energy = 0.0;
+  for (int c = 0; c < state.network.size(); ++c) {
+    const double delta = std::max(state.network.gap[c], 0.0);
+    const double k = harmonic_stiffness(state.network.hertz[c], state.network.reduced_radius[c]);
+    EXPECT_DOUBLE_EQ(harmonic.force[c], k * delta);
+    EXPECT_DOUBLE_EQ(harmonic.slope[c], delta > 0.0 ? k : 0.0);
+    energy += 0.5 * k * delta * delta;
+  }
+  EXPECT_NEAR(harmonic.energy, energy, 1e-14 * energy);
+
+  const Eigen::MatrixXd stiffness = Eigen::MatrixXd(stiffness_matrix(state.network, harmonic));
+  const double scale = stiffness.cwiseAbs().maxCoeff();
+  const double h = 1e-6 * kRadius;
+  const Eigen::Matrix3Xd x0 = state.positions;
+  const int n = static_cast<int>(x0.size());
+  const Eigen::Map<const Eigen::VectorXd> force(harmonic.net_force.data(), n);
+  double worst_stiffness = 0.0, worst_force = 0.0;
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd forces[2];
+    double energies[2];
+    for (int side = 0; side < 2; ++side) {
+      Eigen::Matrix3Xd x = x0;
+      x.data()[k] += side == 0 ? h : -h;
+      state.network.update(x, state.die);
+      Mechanics mechanics;
+      evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, mechanics,
+                         Potential::harmonic);
+      forces[side] = Eigen::Map<const Eigen::VectorXd>(mechanics.net_force.data(), n);
+      energies[side] = mechanics.energy;
+    }
+    const Eigen::VectorXd column = (forces[0] - forces[1]) / (2 * h);
+    worst_stiffness = std::max(worst_stiffness, (column - stiffness.col(k)).cwiseAbs().maxCoeff());
+    worst_force =
+        std::max(worst_force, std::abs(-(energies[0] - energies[1]) / (2 * h) - force[k]));
+  }
+  EXPECT_LT(worst_stiffness / scale, 1e-6);
+  EXPECT_LT(worst_force / force.cwiseAbs().maxCoeff(), 1e-6);
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryLaw, LawContract,
                          ::testing::ValuesIn(contact_laws().begin(), contact_laws().end()),
                          [](const auto& row) { return std::string(row.param.name); });

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 #include <random>
@@ -58,96 +60,74 @@ double max_pair_overlap(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii)
   return worst;
 }
 
-// Volume of the sphere of radius r (centre at height 0) below height h, m^3.
-double cap_below(double h, double r) {
-  if (h <= -r) return 0.0;
-  if (h >= r) return 4.0 / 3.0 * kPi * r * r * r;
-  const double a = h + r;
-  return kPi * a * a * (3.0 * r - a) / 3.0;
-}
-
-// Area of the intersection of discs of radii a and b with centres d apart.
-double lens_area(double a, double b, double d) {
-  if (d >= a + b) return 0.0;
-  if (d <= std::abs(a - b)) return kPi * std::min(a, b) * std::min(a, b);
-  const double ca = std::clamp((d * d + a * a - b * b) / (2.0 * d * a), -1.0, 1.0);
-  const double cb = std::clamp((d * d + b * b - a * a) / (2.0 * d * b), -1.0, 1.0);
-  const double k = (-d + a + b) * (d + a - b) * (d - a + b) * (d + a + b);
-  return a * a * std::acos(ca) + b * b * std::acos(cb) - 0.5 * std::sqrt(std::max(0.0, k));
-}
-
-// The coaxial cylinder r <= radius, z0 <= z <= z1.
+// The coaxial region inner <= r <= radius, z0 <= z <= z1 (a cylinder, or a ring).
 struct Region {
   double radius = 0.0;
   double z0 = 0.0;
   double z1 = 0.0;
-  double volume() const { return kPi * radius * radius * (z1 - z0); }
+  double inner = 0.0;
+  double volume() const { return kPi * (radius * radius - inner * inner) * (z1 - z0); }
 };
 
-// Exact volume of sphere (x, r) inside the region: caps in z when the sphere lies
-// radially inside, otherwise the lens area of each horizontal slice integrated by
-// composite Simpson (the integrand is C1, so 400 slices give ~1e-6 relative).
-double volume_inside(const Eigen::Vector3d& x, double r, const Region& region) {
-  const double rho = std::hypot(x.x(), x.y());
-  if (rho - r >= region.radius) return 0.0;
-  if (rho + r <= region.radius)
-    return cap_below(region.z1 - x.z(), r) - cap_below(region.z0 - x.z(), r);
-  const double lo = std::max(region.z0, x.z() - r);
-  const double hi = std::min(region.z1, x.z() + r);
-  if (hi <= lo) return 0.0;
-  constexpr int kSlices = 400;
-  const double h = (hi - lo) / kSlices;
-  double sum = 0.0;
-  for (int k = 0; k <= kSlices; ++k) {
-    const double z = lo + k * h;
-    const double a = std::sqrt(std::max(0.0, r * r - (z - x.z()) * (z - x.z())));
-    const double weight = (k == 0 || k == kSlices) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
-    sum += weight * lens_area(a, region.radius, rho);
-  }
-  return sum * h / 3.0;
+Region region_of(const BulkMeasure& bulk) {
+  return {.radius = bulk.radius, .z0 = bulk.z_lower, .z1 = bulk.z_upper};
 }
 
-// Solid fraction of the region: the exact volume of the (non-overlapping) spheres
-// inside it over its volume. No estimator bias from spheres cut by the boundary.
-double solid_fraction(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii,
-                      const Region& region) {
-  double solid = 0.0;
-  for (Eigen::Index i = 0; i < x.cols(); ++i) solid += volume_inside(x.col(i), radii[i], region);
-  return solid / region.volume();
-}
+// Solid fraction of a region by Monte Carlo, independent of measure_bulk's exact sphere
+// cuts: the fraction of uniform random points of the region that lie inside a sphere
+// (spheres do not overlap, so a point is in one at most), looked up in a cell grid of edge
+// 2 max R. Each point is a Bernoulli trial: standard error sqrt(phi (1 - phi) / samples).
+struct Estimate {
+  double fraction = 0.0;
+  double std_error = 0.0;
+};
 
-// The free surface of a ballistic bed is rough over a few diameters, so its highest
-// sphere says little about where the dense bed ends. Surface height: the median,
-// over square columns of side 2R inside `radius`, of the highest sphere surface whose
-// centre lies in the column.
-double surface_height(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii, double radius,
-                      double r_ref) {
-  const double edge = 2.0 * r_ref;
-  const int side = static_cast<int>(std::ceil(2.0 * radius / edge));
-  std::vector<double> top(static_cast<std::size_t>(side * side), -1.0);
-  for (Eigen::Index i = 0; i < x.cols(); ++i) {
-    if (std::hypot(x(0, i), x(1, i)) > radius) continue;
-    const int ix = std::clamp(static_cast<int>((x(0, i) + radius) / edge), 0, side - 1);
-    const int iy = std::clamp(static_cast<int>((x(1, i) + radius) / edge), 0, side - 1);
-    double& t = top[static_cast<std::size_t>(iy * side + ix)];
-    t = std::max(t, x(2, i) + radii[i]);
+Estimate monte_carlo_fraction(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii,
+                              const Region& region, int samples, std::uint64_t seed = 7) {
+  // Plain arrays in the loop: it runs millions of times and must stay fast in Debug builds.
+  const double edge = 2.0 * radii.maxCoeff();
+  const std::array<double, 3> lo{x.row(0).minCoeff(), x.row(1).minCoeff(), x.row(2).minCoeff()};
+  std::array<int, 3> dims{};
+  for (int k = 0; k < 3; ++k) dims[k] = static_cast<int>((x.row(k).maxCoeff() - lo[k]) / edge) + 1;
+  auto cell = [&](double v, int k) { return static_cast<int>(std::floor((v - lo[k]) / edge)); };
+  auto index = [&](int cx, int cy, int cz) {
+    return (static_cast<std::size_t>(cz) * dims[1] + cy) * dims[0] + cx;
+  };
+  std::vector<std::vector<int>> cells(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
+  const double* c = x.data();
+  const double* r = radii.data();
+  for (int i = 0; i < x.cols(); ++i) {
+    cells[index(cell(c[3 * i], 0), cell(c[3 * i + 1], 1), cell(c[3 * i + 2], 2))].push_back(i);
   }
-  std::vector<double> filled;
-  for (double t : top) {
-    if (t > 0.0) filled.push_back(t);
+  std::mt19937_64 engine(seed);
+  auto uniform = [&] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
+  const double inner2 = region.inner * region.inner;
+  const double outer2 = region.radius * region.radius;
+  int hits = 0;
+  for (int s = 0; s < samples; ++s) {
+    const double rho = std::sqrt(inner2 + uniform() * (outer2 - inner2));  // uniform in area
+    const double angle = 2.0 * kPi * uniform();
+    const double p[3] = {rho * std::cos(angle), rho * std::sin(angle),
+                         region.z0 + uniform() * (region.z1 - region.z0)};
+    const int px = cell(p[0], 0), py = cell(p[1], 1), pz = cell(p[2], 2);
+    bool inside = false;
+    for (int cz = std::max(pz - 1, 0); cz <= std::min(pz + 1, dims[2] - 1) && !inside; ++cz) {
+      for (int cy = std::max(py - 1, 0); cy <= std::min(py + 1, dims[1] - 1) && !inside; ++cy) {
+        for (int cx = std::max(px - 1, 0); cx <= std::min(px + 1, dims[0] - 1) && !inside; ++cx) {
+          for (const int i : cells[index(cx, cy, cz)]) {
+            const double dx = p[0] - c[3 * i], dy = p[1] - c[3 * i + 1], dz = p[2] - c[3 * i + 2];
+            if (dx * dx + dy * dy + dz * dz < r[i] * r[i]) {
+              inside = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    hits += inside ? 1 : 0;
   }
-  std::nth_element(filled.begin(), filled.begin() + filled.size() / 2, filled.end());
-  return filled[filled.size() / 2];
-}
-
-// Bulk region (PHYSICS.md section 4, Gap = 4R): points at least 4R from the die wall,
-// the lower punch and the free surface.
-Region bulk_region(const Eigen::Matrix3Xd& x, const Eigen::VectorXd& radii, double die_radius,
-                   double r_ref) {
-  const double gap = 4.0 * r_ref;
-  Region region{.radius = die_radius - gap, .z0 = gap, .z1 = 0.0};
-  region.z1 = surface_height(x, radii, region.radius, r_ref) - gap;
-  return region;
+  const double phi = static_cast<double>(hits) / samples;
+  return {.fraction = phi, .std_error = std::sqrt(phi * (1.0 - phi) / samples)};
 }
 
 std::uint64_t fnv1a(const Eigen::Matrix3Xd& x) {
@@ -448,6 +428,49 @@ TEST(DepositionCheck, DetectsEachKindOfDefect) {
 }
 
 // ----------------------------------------------------------------------------------
+// measure_bulk on arrangements with a closed-form answer.
+
+// One sphere T of radius R in a region of radius a = R/2: the bulk is set by a marker
+// sphere M high above it in the same (single) column, which fixes the free surface at
+// its top, 9 R, and lies wholly above z_upper = 9 R - gap (gap = 2.5 R; die radius
+// a + gap). Region: r <= R/2, 2.5 R <= z <= 6.5 R, volume pi R^3.
+//  - T centred on the cylinder wall, (R/2, 0, 4 R): Viviani's solid, the sphere inside a
+//    cylinder of half its radius through its centre, volume (2 pi / 3 - 8 / 9) R^3
+//    (2 int int sqrt(R^2 - rho^2) over the disc rho <= R cos(theta)): the lens slices;
+//  - the same on the lower plane z = 2.5 R: half of it, by symmetry: plane and lens;
+//  - T on the axis, (0, 0, 4 R): the coaxial cylinder through the sphere,
+//    (4 pi / 3) (R^3 - (R^2 - a^2)^(3/2)): whole-disc slices.
+TEST(MeasureBulk, ClosedFormVolumes) {
+  constexpr double kGapRadii = 2.5;
+  const double a = 0.5 * kR;
+  const double die_radius = a + kGapRadii * kR;
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(2, kR);
+  const Eigen::Vector3d marker(0.0, 0.0, 8.0 * kR);
+  const double viviani = (2.0 * kPi / 3.0 - 8.0 / 9.0) * kR * kR * kR;
+  const double coaxial = 4.0 * kPi / 3.0 * (kR * kR * kR - std::pow(kR * kR - a * a, 1.5));
+  struct Case {
+    Eigen::Vector3d centre;
+    double volume;
+  };
+  for (const Case& c :
+       {Case{{a, 0.0, 4.0 * kR}, viviani}, Case{{0.0, -a, kGapRadii * kR}, 0.5 * viviani},
+        Case{{0.0, 0.0, 4.0 * kR}, coaxial}}) {
+    SCOPED_TRACE(::testing::Message() << "centre " << (c.centre / kR).transpose() << " R");
+    const BulkMeasure bulk =
+        measure_bulk(centres({c.centre, marker}), radii, die_radius, kGapRadii);
+    EXPECT_NEAR(bulk.gap, kGapRadii * kR, 1e-15 * kR);
+    EXPECT_NEAR(bulk.radius, a, 1e-12 * kR);
+    EXPECT_NEAR(bulk.z_lower, kGapRadii * kR, 1e-15 * kR);
+    EXPECT_NEAR(bulk.surface, 9.0 * kR, 1e-12 * kR);
+    EXPECT_NEAR(bulk.z_upper, 6.5 * kR, 1e-12 * kR);
+    const double region_volume = kPi * a * a * 4.0 * kR;
+    // The header's accuracy: the cylinder cut to about 1e-6 of the sphere's volume.
+    const double sphere = 4.0 / 3.0 * kPi * kR * kR * kR;
+    EXPECT_NEAR(bulk.packing_fraction * region_volume, c.volume, 2e-6 * sphere);
+  }
+}
+
+// ----------------------------------------------------------------------------------
 // Whole beds.
 
 TEST(Deposition, NoOverlapNoEscapeNothingBelowThePunch) {
@@ -486,26 +509,40 @@ TEST(Deposition, EverySphereIsStable) {
 }
 
 // Bulk fraction (Visscher-Bolsterli: about 0.58) in the region 4R from the wall, the
-// punch and the free surface (bulk_region), measured exactly (solid_fraction). Lower
-// within a diameter of the wall and of the punch (PHYSICS.md section 5).
+// punch and the free surface (measure_bulk), checked against a Monte-Carlo estimate in the
+// same region; lower within a diameter of the wall and of the punch (PHYSICS.md section 5).
 void expect_reference_densities(const Bed& bed, double die_radius) {
   ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
-  const Region bulk = bulk_region(bed.positions, bed.radii, die_radius, kR);
-  ASSERT_GT(bulk.z1 - bulk.z0, 8.0 * kR);
-  const double phi = solid_fraction(bed.positions, bed.radii, bulk);
+  const BulkMeasure bulk = measure_bulk(bed.positions, bed.radii, die_radius);
+  const Region region = region_of(bulk);
+  ASSERT_GT(region.z1 - region.z0, 8.0 * kR);
+  const double phi = bulk.packing_fraction;
+  EXPECT_EQ(bed.summary.bulk_packing_fraction, phi);  // the summary reports this measure
   EXPECT_GT(phi, 0.57);
   EXPECT_LT(phi, 0.60);
-  // The summary's bulk fraction (measure_bulk) is this measurement, coded independently.
-  EXPECT_NEAR(bed.summary.bulk_packing_fraction, phi, 1e-5);
+  constexpr int kSamples = 400000;
+  const Estimate mc = monte_carlo_fraction(bed.positions, bed.radii, region, kSamples);
+  EXPECT_NEAR(phi, mc.fraction, 4.0 * mc.std_error);
+  // The free surface is where the dense bed ends: the bulk's top layer (R thick) is as
+  // dense as the bulk, the 2R about the surface half as dense (a ballistic bed thins out
+  // over a few diameters: about 0.5 phi there in these beds).
+  constexpr int kCoarse = kSamples / 4;  // for the differences of 0.02 or more below
+  const Region top_layer{.radius = region.radius, .z0 = region.z1 - kR, .z1 = region.z1};
+  EXPECT_NEAR(monte_carlo_fraction(bed.positions, bed.radii, top_layer, kCoarse).fraction, phi,
+              0.02);
+  const Region surface{.radius = region.radius, .z0 = bulk.surface - kR, .z1 = bulk.surface + kR};
+  const double at_surface =
+      monte_carlo_fraction(bed.positions, bed.radii, surface, kCoarse).fraction;
+  EXPECT_GT(at_surface, 0.3 * phi);
+  EXPECT_LT(at_surface, 0.75 * phi);
   // First layer on the punch, and the ring one diameter wide along the wall.
-  const Region punch_layer{.radius = bulk.radius, .z0 = 0.0, .z1 = 2.0 * kR};
-  EXPECT_LT(solid_fraction(bed.positions, bed.radii, punch_layer), phi - 0.05);
-  const Region all_wide{.radius = die_radius, .z0 = bulk.z0, .z1 = bulk.z1};
-  const Region inner{.radius = die_radius - 2.0 * kR, .z0 = bulk.z0, .z1 = bulk.z1};
-  const double ring = (solid_fraction(bed.positions, bed.radii, all_wide) * all_wide.volume() -
-                       solid_fraction(bed.positions, bed.radii, inner) * inner.volume()) /
-                      (all_wide.volume() - inner.volume());
-  EXPECT_LT(ring, phi - 0.02);
+  const Region punch_layer{.radius = region.radius, .z0 = 0.0, .z1 = 2.0 * kR};
+  const Estimate punch = monte_carlo_fraction(bed.positions, bed.radii, punch_layer, kCoarse);
+  EXPECT_LT(punch.fraction, phi - 0.05);
+  const Region ring{
+      .radius = die_radius, .z0 = region.z0, .z1 = region.z1, .inner = die_radius - 2.0 * kR};
+  const Estimate wall = monte_carlo_fraction(bed.positions, bed.radii, ring, kCoarse);
+  EXPECT_LT(wall.fraction, phi - 0.02);
   EXPECT_LT(bed.summary.packing_fraction, phi);  // the rough top counts in the overall value
 }
 
@@ -542,7 +579,7 @@ TEST(Deposition, BulkCoordinationIsSix) {
       }
     }
   }
-  const Region bulk = bulk_region(bed.positions, bed.radii, die_radius, kR);
+  const Region bulk = region_of(measure_bulk(bed.positions, bed.radii, die_radius));
   double sum = 0.0;
   int count = 0;
   int too_few_contacts = 0;
@@ -628,20 +665,22 @@ TEST(DepositionReference, FortyThousandSpheresInTheReferenceDie) {
     seconds.push_back(bed.summary.seconds);
   }
   std::sort(seconds.begin(), seconds.end());
-  const Region bulk = bulk_region(bed.positions, bed.radii, die_radius, kR);
-  const double phi = solid_fraction(bed.positions, bed.radii, bulk);
+  const BulkMeasure bulk = measure_bulk(bed.positions, bed.radii, die_radius);
+  const double phi = bulk.packing_fraction;
+  const Estimate mc = monte_carlo_fraction(bed.positions, bed.radii, region_of(bulk), 400000);
   const StabilityReport report = check_bed(bed.positions, bed.radii, die_radius, kContactTol * kR);
   std::printf(
-      "40k reference bed: median %.3f s; bulk packing fraction %.4f (summary %.4f); overall "
-      "%.4f (bed height %.4f mm); %lld moves; %d on the punch, %d on the wall\n",
-      seconds[1], phi, bed.summary.bulk_packing_fraction, bed.summary.packing_fraction,
+      "40k reference bed: median %.3f s; bulk packing fraction %.4f (Monte Carlo %.4f +- "
+      "%.4f); overall %.4f (bed height %.4f mm); %lld moves; %d on the punch, %d on the wall\n",
+      seconds[1], phi, mc.fraction, mc.std_error, bed.summary.packing_fraction,
       bed.summary.bed_height * 1e3, static_cast<long long>(bed.summary.total_moves),
       bed.summary.on_punch, bed.summary.on_die_wall);
   EXPECT_LT(seconds[1], 5.0);
   EXPECT_TRUE(report.ok) << report.message;
   EXPECT_GT(phi, 0.57);
   EXPECT_LT(phi, 0.60);
-  EXPECT_NEAR(bed.summary.bulk_packing_fraction, phi, 1e-5);
+  EXPECT_EQ(bed.summary.bulk_packing_fraction, phi);
+  EXPECT_NEAR(phi, mc.fraction, 4.0 * mc.std_error);
 }
 
 }  // namespace

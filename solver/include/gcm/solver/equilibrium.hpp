@@ -64,14 +64,20 @@ struct EquilibriumState {
   ContactNetwork network;
   std::vector<double> nonlocal;  ///< gNL per network contact, m
   Mechanics mechanics;           ///< at positions and nonlocal after a solve
+  /// True when the packing carried no load before the last change of its boundary
+  /// (the previous equilibrium met the absolute force floor): the solve then starts by
+  /// removing overlaps on the harmonic surrogate. An optimisation only.
+  bool unloaded = false;
 };
 
 /// Trust-region Newton on the frozen-gNL energy with gNL refreshed after every
 /// accepted step (the paper's sequential strategy). The step solves H s = F by
-/// Steihaug-Toint preconditioned conjugate gradients (block Jacobi), truncated at
-/// the trust radius or on negative curvature, so rattlers, floppy modes and the
-/// indefinite geometric stiffness never break it. Cost per Newton step: O(M) per CG
-/// iteration. Deterministic for any thread count.
+/// preconditioned conjugate gradients (block Jacobi), truncated on negative curvature,
+/// with a per-particle trust region, so rattlers, floppy modes and the indefinite
+/// geometric stiffness never break it. Where Newton stalls (rearrangements at jamming)
+/// FIRE relaxation takes over until Newton's model holds again. A state marked
+/// `unloaded` first relaxes its overlaps on the harmonic surrogate (Potential).
+/// Cost: O(M) per CG or FIRE iteration. Deterministic for any thread count.
 EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
                                      const EquilibriumOptions& options);
 

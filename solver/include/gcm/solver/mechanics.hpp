@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -27,6 +28,21 @@ namespace gcm::solver {
 /// slides off; on the backbone, the term is what sets the soft modes of a jammed
 /// packing, and Newton converges quadratically only with it.
 enum class Stiffness { none, exact, convex, backbone };
+
+/// The contact energy. `hertz` is the law's, (2/5) n_H delta^(5/2). `harmonic`,
+/// (1/2) k delta^2 with k = harmonic_stiffness, is a surrogate the solver minimises to
+/// remove overlaps: its stiffness does not vanish at contact, so Newton converges
+/// quadratically to a packing without overlaps where one exists (below jamming, where
+/// such a packing is the Hertz equilibrium too), and to a nearby jammed state otherwise.
+enum class Potential { hertz, harmonic };
+
+/// Stiffness of the harmonic surrogate: the Hertz stiffness dP/d(delta) at the overlap
+/// 1e-3 R* (a typical overlap of a jammed packing), N/m. Only its relative size
+/// between contacts matters to the solver.
+inline double harmonic_stiffness(double hertz_coefficient, double reduced_radius) {
+  return 1.5 * hertz_coefficient * std::sqrt(1e-3 * reduced_radius);
+}
+
 struct Mechanics {
   std::vector<double> force;           ///< P per contact, N
   std::vector<double> slope;           ///< dP/d(delta) per contact, N/m
@@ -46,7 +62,8 @@ struct Mechanics {
 /// Evaluates `mechanics` for `network` (kinematics up to date) and `nonlocal` (one
 /// gNL per contact). O(M), parallel, deterministic for any thread count.
 void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
-                        Stiffness stiffness, Mechanics& mechanics);
+                        Stiffness stiffness, Mechanics& mechanics,
+                        Potential potential = Potential::hertz);
 
 /// y = H v for the energy Hessian H = -K (v, y of size 3N, particle-major). O(M).
 void apply_hessian(const ContactNetwork& network, const Mechanics& mechanics,

@@ -1,0 +1,119 @@
+// gcm-step-replay: repeats one load step of an existing run and reports what the solver
+// did, for tuning the equilibrium solver on the steps that matter (the jamming steps of
+// a 40,000-sphere run) without rerunning everything before them.
+//
+//   gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K]
+//
+// Reads the run's resolved config and frame STEP - 1, solves step STEP to the punch
+// position frame STEP has in run.json (or, when the run stopped before it, the one the
+// config's schedule gives), and prints the equilibrium summary: Newton, CG, FIRE and
+// fixed-point iterations, residual and seconds. --repeat K solves it K times and prints
+// the median time. Exit status 0 when the step converged, 1 when not, 2 on bad input.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gcm/core/error.hpp"
+#include "gcm/io/frame_io.hpp"
+#include "gcm/io/run_manifest.hpp"
+#include "gcm/solver/compaction.hpp"
+
+namespace {
+
+int parse_count(std::string_view text, std::string_view what) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc{} || end != text.data() + text.size() || value < 0) {
+    throw gcm::InputError(fmt::format("{}: expected a whole number >= 0, got '{}'", what, text));
+  }
+  return value;
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::string_view> positional;
+  int threads = 1, repeat = 1;
+  for (int k = 1; k < argc; ++k) {
+    const std::string_view arg = argv[k];
+    if ((arg == "--threads" || arg == "--repeat") && k + 1 < argc) {
+      (arg == "--threads" ? threads : repeat) = parse_count(argv[++k], arg);
+    } else if (arg.starts_with("--")) {
+      throw gcm::InputError(fmt::format("unknown option '{}'", arg));
+    } else {
+      positional.push_back(arg);
+    }
+  }
+  if (positional.size() != 2 || repeat < 1) {
+    throw gcm::InputError("usage: gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K]");
+  }
+  const std::filesystem::path dir{std::string(positional[0])};
+  const int step = parse_count(positional[1], "STEP");
+  const gcm::io::RunManifest manifest = gcm::io::read_run(dir);
+  const gcm::SimulationConfig& config = manifest.config;
+  if (step < 1) throw gcm::InputError("STEP must be >= 1 (step 0 is the bed)");
+
+  const gcm::Frame previous = gcm::io::read_frame(gcm::io::frame_path(dir, step - 1));
+  double z_upper = 0.0;
+  const auto record = std::find_if(manifest.frames.begin(), manifest.frames.end(),
+                                   [&](const gcm::io::FrameRecord& r) { return r.step == step; });
+  if (record != manifest.frames.end()) {
+    z_upper = record->z_upper;
+  } else {
+    const gcm::Frame bed = gcm::io::read_frame(gcm::io::frame_path(dir, 0));
+    const std::vector<double> heights =
+        gcm::solver::punch_schedule(bed.packing, bed.die, config.compaction);
+    if (step >= static_cast<int>(heights.size())) {
+      throw gcm::InputError(fmt::format("the schedule has {} steps", heights.size() - 1));
+    }
+    z_upper = heights[step];
+  }
+
+  std::vector<gcm::Material> materials;
+  for (const auto& entry : config.particles.materials) materials.push_back(entry.material);
+  const auto law = gcm::solver::make_contact_law(to_string(config.law.type), config.law.nonlocal);
+  gcm::EquilibriumOptions options = config.solver;
+  options.threads = threads;
+  omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
+
+  std::vector<double> seconds;
+  bool converged = false;
+  for (int k = 0; k < repeat; ++k) {
+    gcm::Frame next;
+    gcm::solver::StepReport report;
+    converged = gcm::solver::compaction_step(previous, materials, z_upper, *law, config.compaction,
+                                             options, next, report);
+    const gcm::solver::EquilibriumSummary& s = report.equilibrium;
+    seconds.push_back(report.seconds);
+    fmt::print(
+        "step {} rho {:.4f} -> {:.4f}: {} | substeps {} | Newton {} ({} rejected) CG {} | FIRE "
+        "{} in {} phases | fixed point {} | rebuilds {} | linear {:.2f} s nonlocal {:.2f} s | "
+        "{:.2f} s\n",
+        step, previous.relative_density, next.relative_density, to_string(s.termination),
+        report.substeps, s.iterations, s.rejected_steps, s.linear_iterations,
+        s.relaxation_iterations, s.relaxation_phases, s.nonlocal_iterations, s.neighbour_rebuilds,
+        s.seconds_linear, s.seconds_nonlocal, report.seconds);
+  }
+  std::nth_element(seconds.begin(), seconds.begin() + repeat / 2, seconds.end());
+  if (repeat > 1) fmt::print("median {:.3f} s over {} solves\n", seconds[repeat / 2], repeat);
+  return converged ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const gcm::InputError& error) {
+    fmt::print(stderr, "gcm-step-replay: {}\n", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    fmt::print(stderr, "gcm-step-replay: {}\n", error.what());
+    return 2;
+  }
+}
