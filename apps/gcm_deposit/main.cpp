@@ -347,7 +347,6 @@ int main(int argc, char** argv) {
       throw gcm::InputError(summary.message);
     }
     if (!summary.ok()) throw std::runtime_error(summary.brief_report());
-    gcm::sort_spatially(packing);  // as gcm-simulate does: the same seed, the same bed
     gcm::io::write_packing_csv(out, packing);
     fmt::print(stderr, "gcm-deposit: radius {}\ngcm-deposit: {}\n", request.radius.describe(),
                summary.brief_report());

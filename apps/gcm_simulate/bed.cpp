@@ -70,7 +70,6 @@ Bed make_bed(const SimulationConfig& config) {
   const solver::DepositionSummary summary =
       solver::deposit_ballistic(bed.packing.radii, options, bed.packing.positions);
   if (!summary.ok()) throw InputError("bed: ballistic deposition failed: " + summary.message);
-  sort_spatially(bed.packing);
   bed.die = die_of_bed(bed.packing, die_radius, config.bed);
   bed.summary = fmt::format(
       "deposited {} spheres, radius {}, in {:.2f} s (packing fraction {:.4f} overall, {:.4f} "

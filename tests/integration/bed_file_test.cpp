@@ -5,8 +5,7 @@
 // it rests on the lower punch, or the vertical through its centre passes inside the
 // triangle of three of its supports (touching spheres, or its contact point on the die
 // wall), projected on the horizontal plane, and they push it upwards. Any touching sphere
-// may be a support: gcm-simulate renumbers the bed along a space-filling curve
-// (sort_spatially), so an index says nothing of the deposition order.
+// may be a support, so the check does not rely on the file keeping deposition order.
 //
 // Why that criterion: a frictionless sphere in equilibrium under its weight needs contact
 // forces f_k >= 0 along the normals n_k (from contact point p_k to the centre c) with

@@ -24,14 +24,6 @@ struct Packing {
   std::string validate() const;
 };
 
-/// Renumbers the particles along a Morton (Z-order) curve through cells of one mean
-/// diameter, so that neighbours in space are close in memory and the solver's contact
-/// loops read positions nearly in order. Deposition drops spheres at random places,
-/// which scatters every particle's neighbours over the whole array (the contact loops
-/// of a 40,000-sphere bed then wait on cache misses). Deterministic (ties keep their
-/// order). O(N log N).
-void sort_spatially(Packing& packing);
-
 /// rho = solid volume / (punch area x punch separation), PHYSICS.md section 1
 /// (undeformed volumes, so rho = 1 is not zero porosity).
 double relative_density(const Packing& packing, const Die& die);
