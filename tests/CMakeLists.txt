@@ -19,6 +19,7 @@ add_subdirectory(solver)
 add_subdirectory(io)
 add_subdirectory(apps)
 add_subdirectory(integration)
+add_subdirectory(reference)
 
 # find_package(gcm) from an installed tree (after the build: install needs every target).
 add_test(NAME gcm_consumer.FindPackageAndLinkSolver

@@ -52,13 +52,14 @@ FitResult fit_coordination_law(std::span<const double> rho, std::span<const doub
       fitting::profile_least_squares({.model = model, .x = rho, .y = z, .initial = initial},
                                      "rho_c", lower, upper, {}, profile_options);
   if (!profile.fit.ok() && profile.inner.ok()) {
-    // The free refit left the bracket: the data prefer rho_c beyond it, which the bracket
-    // rules out. Report the profile optimum with rho_c held there.
+    // The free refit failed: it left the bracket (the data prefer rho_c beyond it, which
+    // the bracket rules out) or did not converge. Report the profile optimum with rho_c
+    // held there; the message carries the refit's own reason.
     FitResult held = profile.inner;
     held.method = profile.fit.method;
     held.message = fmt::format(
         "rho_c held at the profile optimum {:.6g} in its bracket [{:.6g}, {:.6g}] (the free "
-        "refit left the bracket: {}); no interval for rho_c",
+        "refit failed: {}); no interval for rho_c",
         profile.optimum, lower, upper, profile.fit.message);
     held.model = model.formula;
     return held;

@@ -158,9 +158,20 @@ double max_density(const RunAnalysis& run) {
   return m;
 }
 
+// The plots that hold every run (coordination, neighbours, pressures) carry two to four
+// key lines per run: with several runs a key inside the graph covers the data (the
+// jamming onset, the upper pressure curves, the whole log-log graph), so it goes outside,
+// on the right, and the image widens to keep the graph's size.
+void key_outside_for_several_runs(Plot& plot, const Report& report, int width) {
+  if (report.runs.size() < 2) return;
+  plot.setting("set key outside right top box");
+  plot.width(width);
+}
+
 Plot coordination_plot(const Report& report) {
   Plot plot("coordination", "Mechanical coordination number against relative density");
   plot.setting("set xlabel \"relative density ρ\"\nset ylabel \"Z̄ (bulk, rattlers included)\"");
+  key_outside_for_several_runs(plot, report, 1350);
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     const RunAnalysis& run = report.runs[r];
     const int lc = static_cast<int>(r) + 1;
@@ -201,6 +212,7 @@ Plot coordination_plot(const Report& report) {
 Plot neighbours_plot(const Report& report) {
   Plot plot("neighbours", "Mean number of closest neighbours N̄ = Z̄/p against Z̄ (jammed frames)");
   plot.setting("set xlabel \"Z̄\"\nset ylabel \"N̄\"");
+  key_outside_for_several_runs(plot, report, 1200);
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     const RunAnalysis& run = report.runs[r];
     const int lc = static_cast<int>(r) + 1;
@@ -294,6 +306,7 @@ Plot pressure_plot(const Report& report, bool log) {
   plot.setting(log ? "set xlabel \"ρ - ρ_c\"\nset ylabel \"pressure (MPa)\"\n"
                      "set logscale xy\nset format x \"10^{%L}\"\nset format y \"10^{%L}\""
                    : "set xlabel \"relative density ρ\"\nset ylabel \"pressure (MPa)\"");
+  key_outside_for_several_runs(plot, report, 1750);
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     const RunAnalysis& run = report.runs[r];
     const int lc = static_cast<int>(r) + 1;

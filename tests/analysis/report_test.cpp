@@ -167,5 +167,57 @@ TEST_F(ReportTest, FilesAreWrittenWholeAndPlotScriptsAreComplete) {
   std::filesystem::remove_all(dir);
 }
 
+// A rho_c held at its profile optimum (laws.hpp: the free refit failed, typically by
+// leaving the bracket) is shown as "(held)" like a parameter taken from another fit; a
+// note with the fit's message says where it is held and why.
+TEST_F(ReportTest, TablesExplainARhoCHeldAtItsProfileOptimum) {
+  EXPECT_EQ(tables_markdown(report()).find("coordination fit: rho_c held"), std::string::npos);
+  Report edge = report();
+  fitting::FitResult& c = edge.runs[0].laws.coordination;
+  ASSERT_TRUE(c.ok());
+  for (fitting::ParameterEstimate& p : c.parameters) {
+    if (p.name != "rho_c") continue;
+    p.fixed = true;
+    p.std_error = 0.0;
+  }
+  c.message = "rho_c held at the profile optimum 0.58 in its bracket [0.58, 0.59]";
+  const std::string md = tables_markdown(edge);
+  EXPECT_NE(md.find(fmt::format("| Hertz, nu = 0.35 | {:.4g} (held) |", c.value("rho_c"))),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("- Hertz, nu = 0.35: coordination fit: rho_c held at the profile optimum 0.58 "
+                    "in its bracket [0.58, 0.59]"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("or a rho_c held at the optimum of its profile"), std::string::npos);
+}
+
+std::string read_script(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// With several runs the plots that hold every run put their key (three or four lines per
+// run) outside the graph: inside, four runs' keys covered the jamming onset of Z(rho) and
+// the whole log-log pressure graph. One run keeps the key inside.
+TEST_F(ReportTest, PlotsOfSeveralRunsPutTheKeyOutsideTheGraph) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gcm-analysis-keys-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  Report several = report();
+  several.runs.push_back(several.runs.front());
+  several.runs.back().info.path = "runs/hertz-0.35-again";
+  write_plot_scripts(several, dir / "several");
+  write_plot_scripts(report(), dir / "one");
+  for (const char* name : {"coordination", "neighbours", "pressure", "pressure_log"}) {
+    const std::string file = std::string(name) + ".gp";
+    EXPECT_NE(read_script(dir / "several" / file).find("set key outside right top box"),
+              std::string::npos)
+        << name;
+    EXPECT_EQ(read_script(dir / "one" / file).find("set key outside"), std::string::npos) << name;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace gcm::analysis

@@ -1,0 +1,59 @@
+# Reference tables (reports/reference/, README "Reference tables"): the four small runs
+# are simulated again with this build's gcm-simulate (one ctest test each, one thread, so
+# that ctest -j2 runs two at a time), analysed with its gcm-analyze, and every number of
+# the fresh report is compared with the committed one by gcm_reference_compare.
+#
+# The runs take minutes in an optimised build and far longer in a Debug or sanitizer
+# build, so the tests are registered by default only for Release builds without
+# -fsanitize (the release preset, what CI's first stage runs); GCM_REFERENCE_TESTS
+# overrides. The comparator is always built (scripts/reference.sh uses it) and always
+# tested, on a small hand-written report (seconds).
+add_executable(gcm_reference_compare compare_reports.cpp)
+target_link_libraries(gcm_reference_compare PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+gcm_set_warnings(gcm_reference_compare)
+add_test(NAME gcm_reference.compare
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.sh
+                 $<TARGET_FILE:gcm_reference_compare>)
+set_tests_properties(gcm_reference.compare PROPERTIES LABELS reference TIMEOUT 60)
+
+set(gcm_reference_default OFF)
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  set(gcm_reference_default ON)
+endif()
+option(GCM_REFERENCE_TESTS "Register the reference-table check (minutes of simulation)"
+       ${gcm_reference_default})
+
+if(GCM_REFERENCE_TESTS)
+  set(script ${PROJECT_SOURCE_DIR}/scripts/reference.sh)
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set(programs
+      GCM_SIMULATE=$<TARGET_FILE:gcm-simulate>
+      GCM_ANALYZE=$<TARGET_FILE:gcm-analyze>
+      GCM_REFERENCE_COMPARE=$<TARGET_FILE:gcm_reference_compare>)
+  file(GLOB configs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/reports/reference/configs/*.json)
+  foreach(config ${configs})
+    get_filename_component(run ${config} NAME_WE)
+    add_test(NAME gcm_reference.simulate.${run}
+             COMMAND bash ${script} --simulate ${run} --work ${work} --threads 1)
+    # COST: ctest starts the most expensive tests first, so the nonlocal runs (minutes,
+    # the Hertz ones take seconds) overlap the rest of the suite.
+    if(run MATCHES "^nonlocal")
+      set(cost 3000)
+    else()
+      set(cost 100)
+    endif()
+    set_tests_properties(gcm_reference.simulate.${run} PROPERTIES
+                         FIXTURES_SETUP gcm_reference_runs
+                         ENVIRONMENT "${programs}"
+                         LABELS reference
+                         TIMEOUT 1800
+                         COST ${cost})
+  endforeach()
+  add_test(NAME gcm_reference.check
+           COMMAND bash ${script} --check --no-simulate --work ${work} --threads 2)
+  set_tests_properties(gcm_reference.check PROPERTIES
+                       FIXTURES_REQUIRED gcm_reference_runs
+                       ENVIRONMENT "${programs}"
+                       LABELS reference
+                       TIMEOUT 900)
+endif()
