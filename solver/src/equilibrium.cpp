@@ -261,14 +261,23 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   };
   auto measure = [&]() { measure_of(state.mechanics); };
 
-  refresh_network(state, summary);
-  if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
-    evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+  // gNL at the current positions, then the Newton model there; false (and the reason in
+  // `failure`) when the fixed point has no solution.
+  std::string failure;
+  auto refresh_nonlocal_and_model = [&]() {
+    if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
+      evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+      measure();
+      failure = nonlocal.message;
+      return false;
+    }
+    evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
     measure();
-    return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
-  }
-  evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
-  measure();
+    return true;
+  };
+
+  refresh_network(state, summary);
+  if (!refresh_nonlocal_and_model()) return finish(Termination::no_nonlocal_equilibrium, failure);
   summary.initial_residual = summary.residual;
   const double initial_force = std::max(summary.max_net_force, 1e-300);
 
@@ -367,13 +376,9 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       return finish(Termination::non_finite, "NaN or Inf in the positions or forces");
     }
     // gNL was frozen: the criterion holds only at the refreshed gNL.
-    if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
-      evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
-      measure();
-      return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
+    if (!refresh_nonlocal_and_model()) {
+      return finish(Termination::no_nonlocal_equilibrium, failure);
     }
-    evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
-    measure();
   }
 
   Mechanics trial;
