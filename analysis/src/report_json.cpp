@@ -1,4 +1,4 @@
-// report.json: the layout is documented in report.hpp and the README.
+// report.json: the layout is documented field by field in docs/report-format.md.
 #include <cmath>
 #include <nlohmann/json.hpp>
 

@@ -13,7 +13,7 @@
 //         "stderr", "ci95": [low, high], "ci95_percent", "held" } }, "points", "dof", "r2",
 //         "reduced_chi2", "aic", "log_likelihood" }; a fit that is not converged has empty
 //         "parameters" ("singular": values only) and null statistics.
-// The full layout is in README "report.json".
+// The full layout, field by field, is in docs/report-format.md.
 //
 // tables.md / tables.tex: the paper's coordination table (rho_c, Z_c, Z_0, theta, N_c,
 // N_0, epsilon) and pressure table (K_H, beta_H, E / (2 pi (1 - nu^2)), K_NL, beta_NL;
