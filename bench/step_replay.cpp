@@ -109,10 +109,7 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (const gcm::InputError& error) {
-    fmt::print(stderr, "gcm-step-replay: {}\n", error.what());
-    return 2;
-  } catch (const std::exception& error) {
+  } catch (const std::exception& error) {  // bad input, unreadable run or frame
     fmt::print(stderr, "gcm-step-replay: {}\n", error.what());
     return 2;
   }

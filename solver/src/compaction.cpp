@@ -45,9 +45,9 @@ void predict(EquilibriumState& state, double z_upper) {
   state.die.z_upper = z_upper;
 }
 
-// The frame met the absolute force floor (as solve_equilibrium measures it, with the
-// mean E and R of `packing`): it carried no load, it is below jamming.
-bool unloaded(const Frame& frame, const Packing& packing, const EquilibriumOptions& options) {
+// The frame met the absolute force floor `floor` (N): it carried no load, it is below
+// jamming.
+bool unloaded(const Frame& frame, double floor, const EquilibriumOptions& options) {
   const ContactSet& contacts = frame.contacts;
   double total = 0.0;
   int active = 0;
@@ -57,11 +57,6 @@ bool unloaded(const Frame& frame, const Packing& packing, const EquilibriumOptio
       ++active;
     }
   }
-  double modulus = 0.0;
-  for (int p = 0; p < packing.size(); ++p) modulus += packing.material_of(p).young_modulus;
-  modulus /= std::max(packing.size(), 1);
-  const double radius = packing.radii.mean();
-  const double floor = options.absolute_force_floor * modulus * radius * radius;
   return active == 0 || options.force_tolerance * total / active <= floor;
 }
 
@@ -142,10 +137,9 @@ Frame initial_frame(const Packing& packing, const Die& die, const ContactLaw& la
   const NonlocalSummary nonlocal = evaluate_state(state, law);
   const double mean = state.mechanics.mean_contact_force;
   const double residual = mean > 0.0 ? state.mechanics.max_net_force() / mean : 0.0;
-  const double floor = options.absolute_force_floor * packing.material_of(0).young_modulus *
-                       packing.radii.mean() * packing.radii.mean();
   const bool converged = nonlocal.converged && state.mechanics.max_net_force() <=
-                                                   std::max(options.force_tolerance * mean, floor);
+                                                   std::max(options.force_tolerance * mean,
+                                                            force_floor(state.network, options));
   Frame frame = make_frame(state, 0, law.name(), residual, converged);
   frame.packing.material = packing.material;
   frame.relative_density = relative_density(packing, die);
@@ -164,7 +158,7 @@ bool compaction_step(const Frame& previous, const std::vector<Material>& materia
     report.substeps = substeps;
     EquilibriumState state(packing, previous.die, law, equilibrium);
     warm_start(previous, state);
-    state.unloaded = unloaded(previous, packing, equilibrium);
+    state.unloaded = unloaded(previous, force_floor(state.network, equilibrium), equilibrium);
     EquilibriumSummary total;
     bool ok = true;
     for (int sub = 1; sub <= substeps && ok; ++sub) {

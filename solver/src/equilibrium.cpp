@@ -214,6 +214,11 @@ EquilibriumState::EquilibriumState(const Packing& packing, const Die& die_, cons
   nonlocal.assign(network.size(), 0.0);
 }
 
+double force_floor(const ContactNetwork& network, const EquilibriumOptions& options) {
+  const double radius = mean_radius(network);
+  return options.absolute_force_floor * mean_young_modulus(network) * radius * radius;
+}
+
 NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law) {
   EquilibriumSummary ignored;
   refresh_network(state, ignored);
@@ -231,8 +236,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   summary.threads_used = omp_get_max_threads();
 
   const double radius = mean_radius(state.network);
-  const double floor =
-      options.absolute_force_floor * mean_young_modulus(state.network) * radius * radius;
+  const double floor = force_floor(state.network, options);
   const double max_trust = radius;
   double trust = options.trust_radius * radius;
 
@@ -357,7 +361,9 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         break;
       }
     }
-    if (!surrogate) relaxation_target *= 0.1;
+    // After the surrogate the caller refreshes gNL and evaluates the model itself.
+    if (surrogate) return true;
+    relaxation_target *= 0.1;
     evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
     measure();
     return true;

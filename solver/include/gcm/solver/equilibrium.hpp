@@ -81,6 +81,10 @@ struct EquilibriumState {
 EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
                                      const EquilibriumOptions& options);
 
+/// The absolute floor of the equilibrium criterion, N: options.absolute_force_floor x
+/// the mean Young's modulus x the squared mean radius of the network's particles.
+double force_floor(const ContactNetwork& network, const EquilibriumOptions& options);
+
 /// Re-evaluates gNL and the mechanics at the state's positions (no motion): used to
 /// report forces of a given configuration. Returns the fixed point's summary.
 NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law);
