@@ -8,6 +8,7 @@ packages=(
   clang libclang-rt-14-dev
   libssl-dev
   gnuplot-nox
+  python3
 )
 missing=()
 for package in "${packages[@]}"; do

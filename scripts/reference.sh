@@ -3,17 +3,26 @@
 # report is committed under reports/reference/ and checked in CI.
 #
 #   scripts/reference.sh --check       simulate every reports/reference/configs/*.json, analyse,
-#                                      compare every number with the committed report
+#                                      compare every number with the committed report; then
+#                                      --check-comparison
 #   scripts/reference.sh --regenerate  simulate, analyse, overwrite the committed report.json,
 #                                      tables.md and tables.tex (on purpose: commit them with
-#                                      the reason)
+#                                      the reason), and COMPARISON.md from the new report.json
 #   scripts/reference.sh --simulate NAME   only simulate configs/NAME.json into WORK/NAME
+#   scripts/reference.sh --check-comparison   only check that the committed COMPARISON.md
+#                                      (the report against the paper's tables,
+#                                      scripts/compare-paper.py) is what the committed
+#                                      report.json gives now (seconds, no build needed)
+#   scripts/reference.sh --regenerate-comparison   only rewrite COMPARISON.md from the
+#                                      committed report.json (after a change to
+#                                      compare-paper.py or data/paper/tables.json)
 #
 # Options:
 #   --build DIR     build tree with apps/gcm-simulate, apps/gcm-analyze and
 #                   tests/reference/gcm_reference_compare (default build/release); the
 #                   environment variables GCM_SIMULATE, GCM_ANALYZE, GCM_REFERENCE_COMPARE
-#                   override single programs (ctest sets them)
+#                   override single programs (ctest sets them), PYTHON the Python 3 that
+#                   runs compare-paper.py (default python3)
 #   --work DIR      where the runs and the fresh report go (default BUILD/reference-work)
 #   --jobs J        simulations run at the same time (default 2)
 #   --threads N     threads of each gcm-simulate (default 1) and of gcm-analyze (default 2);
@@ -38,7 +47,7 @@ usage() {  # the header above; --help: stdout, exit 0; bad usage: stderr, exit 2
 mode="" simulate_one="" build="" work="" threads="" jobs=2 simulate=1 rel=1e-6 abs=1e-12
 while (($#)); do
   case $1 in
-    --check | --regenerate) mode=${1#--} ;;
+    --check | --regenerate | --check-comparison | --regenerate-comparison) mode=${1#--} ;;
     --simulate) mode=simulate; simulate_one=${2:?--simulate needs a NAME}; shift ;;
     --build) build=${2:?--build needs a DIR}; shift ;;
     --work) work=${2:?--work needs a DIR}; shift ;;
@@ -69,6 +78,7 @@ work=$(realpath -m "${work:-$build/reference-work}")
 simulate_exe=$(realpath -m "${GCM_SIMULATE:-$build/apps/gcm-simulate}")
 analyze_exe=$(realpath -m "${GCM_ANALYZE:-$build/apps/gcm-analyze}")
 compare_exe=$(realpath -m "${GCM_REFERENCE_COMPARE:-$build/tests/reference/gcm_reference_compare}")
+python=${PYTHON:-python3}
 
 # The runs, in the order of the report: the configs' names, sorted (Hertz runs first).
 names=()
@@ -95,8 +105,46 @@ run_simulation() {  # NAME: gcm-simulate's progress goes to stdout
   echo "reference: $name simulated in $((SECONDS - start)) s"
 }
 
+# COMPARISON.md: the committed report against the paper's tables (data/paper/tables.json),
+# with the header that says what these runs are. OUT: the file to write.
+write_comparison() {
+  command -v "$python" >/dev/null || {
+    echo "reference: $python not found: compare-paper.py needs Python 3 (set PYTHON)" >&2
+    return 2
+  }
+  "$python" "$root/scripts/compare-paper.py" "$reference/report.json" \
+    "$root/data/paper/tables.json" --out "$1" \
+    --title "gcm reference runs (800 spheres) against the paper's tables" \
+    --preamble "$reference/comparison-header.md"
+}
+
+check_comparison() {  # the committed COMPARISON.md against a fresh one from report.json
+  local fresh status=0
+  fresh=$(mktemp)
+  write_comparison "$fresh" || status=$?
+  if ((status == 0)) && ! cmp -s "$reference/COMPARISON.md" "$fresh"; then
+    echo "reference: $reference/COMPARISON.md is not what the committed report.json gives" \
+      "(committed < > fresh); if the change is intended: scripts/reference.sh" \
+      "--regenerate-comparison, review, commit" >&2
+    diff "$reference/COMPARISON.md" "$fresh" | head -n 40 >&2 || true
+    status=1
+  fi
+  rm -f -- "$fresh"
+  ((status == 0)) && echo "reference: COMPARISON.md is up to date with report.json"
+  return "$status"
+}
+
 if [[ $mode == simulate ]]; then
   run_simulation "$simulate_one"
+  exit
+fi
+if [[ $mode == check-comparison ]]; then
+  check_comparison
+  exit
+fi
+if [[ $mode == regenerate-comparison ]]; then
+  write_comparison "$reference/COMPARISON.md"
+  echo "reference: wrote $reference/COMPARISON.md from the committed report.json"
   exit
 fi
 
@@ -141,13 +189,18 @@ echo "reference: analysed in $((SECONDS - analysis_start)) s"
 case $mode in
   regenerate)
     cp "$work/report/report.json" "$work/report/tables.md" "$work/report/tables.tex" "$reference/"
-    echo "reference: wrote $reference/report.json, tables.md, tables.tex ($((SECONDS - start)) s)"
+    write_comparison "$reference/COMPARISON.md"
+    echo "reference: wrote $reference/report.json, tables.md, tables.tex, COMPARISON.md" \
+      "($((SECONDS - start)) s)"
     echo "reference: review the change (git diff reports/reference) and commit it with the reason"
     ;;
   check)
     need "$compare_exe"
     status=0
     "$compare_exe" "$reference" "$work/report" --rel "$rel" --abs "$abs" || status=$?
+    comparison=0
+    check_comparison || comparison=$?
+    ((status != 0 || comparison == 0)) || status=$comparison
     echo "reference: check done in $((SECONDS - start)) s"
     exit "$status"
     ;;

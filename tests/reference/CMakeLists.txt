@@ -16,6 +16,33 @@ add_test(NAME gcm_reference.compare
                  $<TARGET_FILE:gcm_reference_compare>)
 set_tests_properties(gcm_reference.compare PROPERTIES LABELS reference TIMEOUT 60)
 
+# The committed reports/reference/COMPARISON.md (the report against the paper's tables,
+# scripts/compare-paper.py) must be what the committed report.json gives, and the script
+# must refuse malformed input. Python 3 only, seconds, no simulation: always registered;
+# without a Python 3 interpreter they are registered disabled, so that ctest lists them as
+# not run instead of leaving them out silently.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(gcm_python ${Python3_EXECUTABLE})
+else()
+  set(gcm_python python3)
+  message(WARNING "Python 3 not found: the gcm_reference.comparison_* tests are disabled")
+endif()
+add_test(NAME gcm_reference.comparison_regenerates
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reference.sh --check-comparison)
+add_test(NAME gcm_reference.comparison_rejects_malformed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/comparison_test.sh ${gcm_python}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(gcm_reference.comparison_regenerates
+                     gcm_reference.comparison_rejects_malformed PROPERTIES
+                     ENVIRONMENT "PYTHON=${gcm_python}"
+                     LABELS reference
+                     TIMEOUT 60)
+if(NOT Python3_Interpreter_FOUND)
+  set_tests_properties(gcm_reference.comparison_regenerates
+                       gcm_reference.comparison_rejects_malformed PROPERTIES DISABLED TRUE)
+endif()
+
 set(gcm_reference_default OFF)
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(gcm_reference_default ON)
@@ -29,7 +56,8 @@ if(GCM_REFERENCE_TESTS)
   set(programs
       GCM_SIMULATE=$<TARGET_FILE:gcm-simulate>
       GCM_ANALYZE=$<TARGET_FILE:gcm-analyze>
-      GCM_REFERENCE_COMPARE=$<TARGET_FILE:gcm_reference_compare>)
+      GCM_REFERENCE_COMPARE=$<TARGET_FILE:gcm_reference_compare>
+      PYTHON=${gcm_python})
   file(GLOB configs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/reports/reference/configs/*.json)
   foreach(config ${configs})
     get_filename_component(run ${config} NAME_WE)

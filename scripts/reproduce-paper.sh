@@ -1,0 +1,155 @@
+#!/usr/bin/env bash
+# The paper at full scale (issue 7): simulates the four 40,000-sphere runs of
+# data/configs/paper-*.json (Gonzalez & Cuitino: Hertz and nonlocal, nu = 0.35 and 0.45,
+# ballistic bed with seed 1, 125 load steps to rho = 1), analyses them with gcm-analyze into
+# reports/paper/ (report.json, tables.md, tables.tex, plots/), and compares the report with
+# the paper's tables and findings (scripts/compare-paper.py, data/paper/tables.json) into
+# reports/paper/COMPARISON.md.
+#
+#   scripts/reproduce-paper.sh [--runs DIR] [--threads N] [--build DIR] [--out DIR]
+#                              [--no-simulate] [--no-plots]
+#
+# COST: HOURS PER RUN ON 2 CORES, NOT MINUTES. Measured on the 2-core development machine:
+# steps 1-39 of the Hertz nu = 0.35 run took 18 minutes, and the steps near jamming take 3
+# to 10+ minutes each; the nonlocal runs cost more (in the 800-sphere reference runs,
+# reports/reference/README.md, 12 to 29 times the CPU time of the Hertz ones). Start it in
+# the background (nohup, tmux) and expect the four runs to take a long time.
+#
+# Resumable: the runs are RUNS/hertz-nu035, RUNS/hertz-nu045, RUNS/nonlocal-nu035 and
+# RUNS/nonlocal-nu045, simulated one after the other; when a run directory exists,
+# gcm-simulate gets --resume and continues from its last complete frame (a complete run
+# returns at once). Kill the script at any time and start it again with the same --runs.
+# A run that fails does not stop the others; the failed run is analysed up to its last
+# frame (the comparison's run table shows its status) and the script exits 1 at the end.
+#
+# Options:
+#   --runs DIR      run directories (default /tmp/gcm-paper; /tmp may not survive a reboot:
+#                   choose a lasting place for runs that take hours)
+#   --threads N     threads of gcm-simulate and gcm-analyze (default: all cores, nproc)
+#   --build DIR     build tree with apps/gcm-simulate and apps/gcm-analyze (default
+#                   build/release); GCM_SIMULATE, GCM_ANALYZE override single programs,
+#                   PYTHON the Python 3 that runs compare-paper.py (default python3)
+#   --out DIR       where the report and COMPARISON.md go (default reports/paper)
+#   --no-simulate   analyse and compare the runs already in RUNS (complete or not)
+#   --no-plots      gcm-analyze --no-plots (no gnuplot needed)
+#
+# Exit status: 0 done, 1 a run, the analysis or the comparison failed, 2 bad usage or a
+# missing program.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+
+usage() {  # the header above; --help: stdout, exit 0; bad usage: stderr, exit 2
+  local text
+  text=$(sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//')
+  if (($1 == 0)); then echo "$text"; else echo "$text" >&2; fi
+  exit "$1"
+}
+
+runs=/tmp/gcm-paper build="" out="" threads="" simulate=1 plots=1
+while (($#)); do
+  case $1 in
+    --runs) runs=${2:?--runs needs a DIR}; shift ;;
+    --threads) threads=${2:?--threads needs N}; shift ;;
+    --build) build=${2:?--build needs a DIR}; shift ;;
+    --out) out=${2:?--out needs a DIR}; shift ;;
+    --no-simulate) simulate=0 ;;
+    --no-plots) plots=0 ;;
+    -h | --help) usage 0 ;;
+    *) echo "reproduce-paper: unknown argument '$1'" >&2; usage 2 ;;
+  esac
+  shift
+done
+threads=${threads:-$(nproc)}
+[[ $threads =~ ^[1-9][0-9]*$ ]] || { echo "reproduce-paper: --threads: expected a whole number >= 1" >&2; exit 2; }
+# OpenMP threads spin while they wait, which wastes shared cores (README "Performance notes").
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+build=$(realpath -m "${build:-$root/build/release}")
+runs=$(realpath -m "$runs")
+out=$(realpath -m "${out:-$root/reports/paper}")
+simulate_exe=$(realpath -m "${GCM_SIMULATE:-$build/apps/gcm-simulate}")
+analyze_exe=$(realpath -m "${GCM_ANALYZE:-$build/apps/gcm-analyze}")
+python=${PYTHON:-python3}
+
+need() {
+  [[ -x $1 ]] || { echo "reproduce-paper: $1 not found: build first (cmake --build --preset release)" >&2; exit 2; }
+}
+((simulate == 0)) || need "$simulate_exe"
+need "$analyze_exe"
+command -v "$python" >/dev/null || {
+  echo "reproduce-paper: $python not found: compare-paper.py needs Python 3 (set PYTHON)" >&2
+  exit 2
+}
+
+# The runs, Hertz first (the cheaper ones, and the nonlocal pressure fits hold their K_H,
+# beta_H): configs data/configs/paper-NAME.json, run directories RUNS/NAME.
+names=(hertz-nu035 hertz-nu045 nonlocal-nu035 nonlocal-nu045)
+for name in "${names[@]}"; do
+  [[ -f $root/data/configs/paper-$name.json ]] || {
+    echo "reproduce-paper: no config $root/data/configs/paper-$name.json" >&2
+    exit 2
+  }
+done
+
+start=$SECONDS
+failed=()
+if ((simulate)); then
+  mkdir -p "$runs"
+  for name in "${names[@]}"; do
+    config=$root/data/configs/paper-$name.json
+    resume=()
+    [[ -d $runs/$name ]] && resume=(--resume)
+    echo "reproduce-paper: simulating $name ($config, $threads thread(s)${resume:+, resumed})"
+    run_start=$SECONDS
+    if "$simulate_exe" --config "$config" --out "$runs/$name" --threads "$threads" "${resume[@]}"; then
+      echo "reproduce-paper: $name done in $((SECONDS - run_start)) s"
+    else
+      echo "reproduce-paper: gcm-simulate failed on $name (see $runs/$name/run.json);" \
+        "the other runs go on" >&2
+      failed+=("$name")
+    fi
+  done
+fi
+
+# Every run that has a run.json (a failed or unfinished run is analysed up to its last
+# frame); relative names (cd into RUNS) so that the report's paths are the run names.
+present=()
+for name in "${names[@]}"; do
+  if [[ -f $runs/$name/run.json ]]; then
+    present+=("$name")
+    grep -q '"status": *"complete"' "$runs/$name/run.json" ||
+      echo "reproduce-paper: note: $name is not complete: analysed up to its last frame" >&2
+  else
+    echo "reproduce-paper: $runs/$name has no run.json: left out of the report" >&2
+    failed+=("$name")
+  fi
+done
+((${#present[@]})) || { echo "reproduce-paper: no runs in $runs to analyse" >&2; exit 1; }
+analyze_flags=(--threads "$threads")
+((plots)) || analyze_flags+=(--no-plots)
+mkdir -p "$out"
+echo "reproduce-paper: analysing ${present[*]} into $out"
+analysis_start=$SECONDS
+(cd "$runs" && "$analyze_exe" "${present[@]}" --out "$out" "${analyze_flags[@]}") || {
+  echo "reproduce-paper: gcm-analyze failed" >&2
+  exit 1
+}
+echo "reproduce-paper: analysed in $((SECONDS - analysis_start)) s"
+
+preamble=$(mktemp)
+trap 'rm -f -- "$preamble"' EXIT
+cat >"$preamble" <<'EOF'
+Generated by `scripts/reproduce-paper.sh`: the four runs of `data/configs/paper-*.json`
+(40,000 spheres, the paper's configuration), analysed by gcm-analyze into `report.json`
+beside this file, compared with the paper's numbers in `data/paper/tables.json`.
+EOF
+"$python" "$root/scripts/compare-paper.py" "$out/report.json" "$root/data/paper/tables.json" \
+  --title "gcm at the paper's scale (40,000 spheres) against the paper's tables" \
+  --preamble "$preamble" --out "$out/COMPARISON.md" || {
+  echo "reproduce-paper: compare-paper.py failed" >&2
+  exit 1
+}
+echo "reproduce-paper: wrote $out/COMPARISON.md ($((SECONDS - start)) s in all)"
+if ((${#failed[@]})); then
+  echo "reproduce-paper: incomplete: ${failed[*]} (run again with the same --runs to resume)" >&2
+  exit 1
+fi
