@@ -32,14 +32,18 @@ add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(solver)
 add_subdirectory(io)
-# Provenance recorded in every run.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE GCM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GCM_GIT_COMMIT)
-  set(GCM_GIT_COMMIT unknown)
-endif()
-target_compile_definitions(gcm_io PRIVATE GCM_VERSION="${PROJECT_VERSION}"
-                                          GCM_GIT_COMMIT="${GCM_GIT_COMMIT}")
+# Provenance recorded in every run.json. The commit is read at every build, not only at
+# configure time, so that a rebuilt binary never reports the commit it was configured at.
+set(gcm_git_commit_source ${PROJECT_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(gcm_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${gcm_git_commit_source}
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${gcm_git_commit_source}
+  COMMENT "Reading the git commit for the provenance"
+  VERBATIM)
+target_sources(gcm_io PRIVATE ${gcm_git_commit_source})
+add_dependencies(gcm_io gcm_git_commit)
+target_compile_definitions(gcm_io PRIVATE GCM_VERSION="${PROJECT_VERSION}")
 add_subdirectory(analysis)
 add_subdirectory(apps)
 

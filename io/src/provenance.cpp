@@ -12,12 +12,12 @@ std::string gcm_version() {
 #endif
 }
 
+namespace detail {
+const char* build_git_commit();  // generated at build time (cmake/git_commit.cmake)
+}
+
 std::string gcm_git_commit() {
-#ifdef GCM_GIT_COMMIT
-  return GCM_GIT_COMMIT;
-#else
-  return "unknown";
-#endif
+  return detail::build_git_commit();
 }
 
 std::string compiler_description() {

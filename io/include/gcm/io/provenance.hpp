@@ -9,7 +9,7 @@ namespace gcm::io {
 
 struct Provenance {
   std::string gcm_version{};  ///< GCM_VERSION of the build, "unknown" when not defined
-  std::string git_commit{};   ///< GCM_GIT_COMMIT of the build, "unknown" when not defined
+  std::string git_commit{};   ///< commit at build time (12 hex, "-dirty" if changed), or "unknown"
   std::string compiler{};     ///< compiler and version, e.g. "GCC 12.2.0"
   int threads = 0;            ///< worker threads the run used, >= 1 (0 = not recorded)
   std::string start_time{};   ///< ISO 8601 UTC, e.g. "2024-05-01T12:34:56Z"
@@ -19,7 +19,7 @@ struct Provenance {
 /// The provenance of a run of this build starting now.
 Provenance current_provenance(int threads, std::uint64_t seed);
 
-/// GCM_VERSION / GCM_GIT_COMMIT compile definitions of io, or "unknown".
+/// The version (GCM_VERSION of io) and the commit read at build time, or "unknown".
 std::string gcm_version();
 std::string gcm_git_commit();
 /// The compiler that built io, e.g. "GCC 12.2.0" or "clang 14.0.6".
