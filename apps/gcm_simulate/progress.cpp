@@ -36,22 +36,28 @@ void Progress::step(const StepProgress& progress) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const int done = progress.step - first_step_;
   const double left = done > 0 ? elapsed / done * (progress.steps - progress.step) : 0.0;
+  // A packing that carries (almost) no load converges through the absolute force floor:
+  // its relative residual (forces over a vanishing mean force) may be large, so say so.
+  const std::string residual =
+      fmt::format("{:.2e}{}", progress.residual, progress.unloaded ? " (floor)" : "");
   if (!terminal_) {
     fmt::print(stderr,
-               "step {}/{} rho {:.4f} newton {} fixed-point {} residual {:.2e} step {:.2f} s "
+               "step {}/{} rho {:.4f} newton {} fire {} fixed-point {} residual {} step {:.2f} s "
                "elapsed {} left {}\n",
                progress.step, progress.steps, progress.relative_density, progress.newton_iterations,
-               progress.nonlocal_iterations, progress.residual, progress.step_seconds,
-               clock_time(elapsed), clock_time(left));
+               progress.relaxation_iterations, progress.nonlocal_iterations, residual,
+               progress.step_seconds, clock_time(elapsed), clock_time(left));
     return;
   }
   constexpr int kWidth = 24;
   const int filled = progress.steps > 0 ? kWidth * progress.step / progress.steps : kWidth;
   const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
-  fmt::print(stderr, "\r[{}] {}/{} rho {:.4f} | newton {} fp {} | res {:.1e} | {} left {}  ", bar,
-             progress.step, progress.steps, progress.relative_density, progress.newton_iterations,
-             progress.nonlocal_iterations, progress.residual, clock_time(elapsed),
-             clock_time(left));
+  const std::string short_residual =
+      fmt::format("{:.1e}{}", progress.residual, progress.unloaded ? " floor" : "");
+  fmt::print(stderr, "\r[{}] {}/{} rho {:.4f} | newton {} fire {} fp {} | res {} | {} left {}  ",
+             bar, progress.step, progress.steps, progress.relative_density,
+             progress.newton_iterations, progress.relaxation_iterations,
+             progress.nonlocal_iterations, short_residual, clock_time(elapsed), clock_time(left));
   std::fflush(stderr);
   bar_drawn_ = true;
 }

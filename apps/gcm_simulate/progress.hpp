@@ -11,7 +11,9 @@ struct StepProgress {
   double relative_density = 0.0;
   int newton_iterations = 0;
   int nonlocal_iterations = 0;
-  double residual = 0.0;
+  int relaxation_iterations = 0;  ///< FIRE iterations (harmonic and Hertz phases)
+  double residual = 0.0;          ///< max |net force| / mean contact force
+  bool unloaded = false;          ///< converged through the absolute force floor (printed)
   double step_seconds = 0.0;
 };
 

@@ -231,7 +231,9 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
                                  .relative_density = next.relative_density,
                                  .newton_iterations = equilibrium.iterations,
                                  .nonlocal_iterations = equilibrium.nonlocal_iterations,
+                                 .relaxation_iterations = equilibrium.relaxation_iterations,
                                  .residual = equilibrium.residual,
+                                 .unloaded = equilibrium.floor_criterion,
                                  .step_seconds = report.seconds});
       current = std::move(next);
     }
