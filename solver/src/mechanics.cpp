@@ -137,13 +137,19 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
   }
 
   mechanics.net_force.resize(3, particles);
+  mechanics.particle_stiffness.resize(particles);
 #pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
   for (int p = 0; p < particles; ++p) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double stiffness_sum = 0.0;
     for (int c : network.contacts_of(p)) {
-      if (mechanics.force[c] != 0.0) sum -= mechanics.force[c] * network.direction(c, p);
+      if (mechanics.force[c] != 0.0) {
+        sum -= mechanics.force[c] * network.direction(c, p);
+        stiffness_sum += mechanics.slope[c];
+      }
     }
     mechanics.net_force.col(p) = sum;
+    mechanics.particle_stiffness[p] = stiffness_sum;
   }
 }
 

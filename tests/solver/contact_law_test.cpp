@@ -211,6 +211,35 @@ TEST_P(LawContract, ActionEqualsReaction) {
   EXPECT_LT(total.norm(), 1e-13 * largest);
 }
 
+// The per-particle stiffness the relaxation uses as masses is the sum of dP/d(delta)
+// over the particle's contacts: with the convex model each contact adds P' n n^T to
+// the particle's diagonal block of K, whose trace is then -sum P' (to round-off).
+TEST_P(LawContract, ParticleStiffnessIsTheTraceOfTheConvexDiagonalBlock) {
+  const auto law = GetParam().make(NonlocalOptions{});
+  const SmallCluster cluster = small_cluster();
+  EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
+  ASSERT_TRUE(evaluate_state(state, *law).converged);
+  Mechanics convex;
+  evaluate_mechanics(state.network, state.nonlocal, Stiffness::convex, convex);
+  const Eigen::MatrixXd stiffness = Eigen::MatrixXd(stiffness_matrix(state.network, convex));
+  const int particles = state.network.particle_count();
+  ASSERT_EQ(convex.particle_stiffness.size(), particles);
+  // The die wall's block also carries (P / r)(I_xy - e e^T), trace P / r: added back.
+  Eigen::VectorXd wall_term = Eigen::VectorXd::Zero(particles);
+  for (int c = 0; c < state.network.size(); ++c) {
+    if (state.network.second[c] == kDieWall && convex.force[c] > 0.0) {
+      wall_term[state.network.first[c]] += convex.force[c] / state.network.distance[c];
+    }
+  }
+  int loaded = 0;
+  for (int p = 0; p < particles; ++p) {
+    const double trace = -stiffness.block<3, 3>(3 * p, 3 * p).trace() - wall_term[p];
+    EXPECT_NEAR(convex.particle_stiffness[p], trace, 1e-12 * std::abs(trace)) << "particle " << p;
+    if (convex.particle_stiffness[p] > 0.0) ++loaded;
+  }
+  EXPECT_GE(loaded, 4) << "the cluster's particles must carry load";
+}
+
 // Spheres apart from each other and from every wall carry no force.
 TEST_P(LawContract, NoForceWithoutOverlap) {
   const auto law = GetParam().make(NonlocalOptions{});

@@ -48,6 +48,7 @@ struct Mechanics {
   std::vector<double> slope;           ///< dP/d(delta) per contact, N/m
   std::vector<Eigen::Matrix3d> block;  ///< B_c, N/m (empty without stiffness)
   Eigen::Matrix3Xd net_force;          ///< sum of contact forces on each particle, N
+  Eigen::VectorXd particle_stiffness;  ///< sum of dP/d(delta) over each particle's contacts, N/m
   double energy = 0.0;                 ///< elastic energy at frozen gNL, J
   double lower_punch_force = 0.0;      ///< sum of P on the lower punch, N
   double upper_punch_force = 0.0;      ///< sum of P on the upper punch, N
