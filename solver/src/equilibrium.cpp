@@ -18,6 +18,10 @@ using Clock = std::chrono::steady_clock;
 // relaxation phase starts.
 constexpr int kStallSteps = 5;
 
+// Newton steps without a 10 % lower max |net force|, once the FIRE budget is spent,
+// before the solve gives up (Termination::stalled).
+constexpr int kNoProgressSteps = 20;
+
 // The harmonic relaxation of a packing below jamming: at most this many FIRE
 // iterations, the law's criterion checked every kCheckEvery.
 constexpr int kSurrogateIterations = 5000;
@@ -193,6 +197,8 @@ std::string to_string(Termination termination) {
       return "non_finite";
     case Termination::trust_region_collapsed:
       return "trust_region_collapsed";
+    case Termination::stalled:
+      return "stalled";
   }
   return "?";
 }
@@ -397,6 +403,8 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   Eigen::VectorXd hs;
   std::vector<double> nonlocal_before;
   int stalled = 0;
+  double best_force = INFINITY;
+  int last_progress = 0;
   for (;;) {
     if (!std::isfinite(summary.max_net_force) || !state.positions.allFinite()) {
       return finish(Termination::non_finite, "NaN or Inf in the positions or forces");
@@ -405,6 +413,20 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       return finish(Termination::converged,
                     fmt::format("max net force {:.3e} N <= {:.3e} N", summary.max_net_force,
                                 summary.force_threshold));
+    }
+    // With the FIRE budget spent nothing else can rescue a stalled Newton: give up
+    // after kNoProgressSteps steps that did not lower the residual by 10 % (at the
+    // jamming step of a 10,000-sphere bed Newton ground through 195 such steps).
+    if (summary.max_net_force < 0.9 * best_force) {
+      best_force = summary.max_net_force;
+      last_progress = summary.iterations;
+    }
+    if (relaxation_budget <= 0 && summary.iterations - last_progress >= kNoProgressSteps) {
+      return finish(Termination::stalled,
+                    fmt::format("no progress in {} Newton steps after the FIRE budget ({} "
+                                "iterations) was spent: max net force {:.3e} N > {:.3e} N",
+                                kNoProgressSteps, options.relaxation_iterations,
+                                summary.max_net_force, summary.force_threshold));
     }
     if (summary.iterations >= options.max_iterations) {
       return finish(

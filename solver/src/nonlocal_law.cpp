@@ -142,10 +142,31 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
       current += options_.relaxation * residual;
       continue;
     }
-    // Type-II Anderson: gamma = argmin |f - dF gamma|, x <- T(x) - dG gamma.
-    const Eigen::MatrixXd f_history = delta_residual.leftCols(history);
-    const Eigen::VectorXd weights = f_history.colPivHouseholderQr().solve(residual);
-    current = image - delta_image.leftCols(history) * weights;
+    // Type-II Anderson: gamma = argmin |f - dF gamma|, x <- T(x) - dG gamma, from the
+    // normal equations of the small history (history x history). A QR of the tall
+    // count x history block copied it and allocated its workspace at every iteration:
+    // on the 40,000-sphere benchmark bed the allocations (page faults, memset) cost more
+    // than the fixed point itself. The products are chunked sums: bit-identical for
+    // any thread count.
+    Eigen::MatrixXd gram(history, history);
+    Eigen::VectorXd projection(history);
+    for (int a = 0; a < history; ++a) {
+      const double* column_a = delta_residual.col(a).data();
+      for (int b = 0; b <= a; ++b) {
+        const double* column_b = delta_residual.col(b).data();
+        gram(a, b) = gram(b, a) =
+            detail::deterministic_sum(count, [&](int k) { return column_a[k] * column_b[k]; });
+      }
+      projection[a] =
+          detail::deterministic_sum(count, [&](int k) { return column_a[k] * residual[k]; });
+    }
+    const Eigen::VectorXd weights = gram.colPivHouseholderQr().solve(projection);
+#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+    for (int c = 0; c < count; ++c) {
+      double correction = 0.0;
+      for (int a = 0; a < history; ++a) correction += delta_image(c, a) * weights[a];
+      current[c] = image[c] - correction;
+    }
   }
   summary.converged = false;
   summary.message = fmt::format(

@@ -109,6 +109,34 @@ INSTANTIATE_TEST_SUITE_P(BothLaws, CompactionThroughJamming,
                                   (row.param.nu < 0.4 ? "_nu035" : "_nu045");
                          });
 
+// Without FIRE (budget 0) Newton cannot take a loose bed to rho = 0.75 in one step: the
+// solve must say it stalled after kNoProgressSteps (20) steps without progress instead
+// of grinding on to max_iterations, and must not claim convergence.
+TEST(Equilibrium, StalledNewtonWithoutFireBudgetGivesUpEarly) {
+  const double die_radius = 4.2 * kRadius;
+  const Packing bed = test::loose_lattice(6, die_radius, 2.15, 0.06, 0.35, 7);
+  const Die die = test::die_around(bed, die_radius);
+  const auto law = make_contact_law("hertz");
+  EquilibriumOptions options;
+  options.relaxation_iterations = 0;
+  options.max_iterations = 200;
+  CompactionOptions compaction;
+  compaction.steps = 1;
+  compaction.final_relative_density = 0.75;
+  compaction.max_bisections = 0;
+  const std::vector<double> heights = punch_schedule(bed, die, compaction);
+  const Frame frame = initial_frame(bed, die, *law, options);
+  Frame next;
+  StepReport report;
+  EXPECT_FALSE(
+      compaction_step(frame, bed.materials, heights[1], *law, compaction, options, next, report));
+  const EquilibriumSummary& summary = report.equilibrium;
+  EXPECT_EQ(summary.termination, Termination::stalled) << summary.message;
+  EXPECT_LT(summary.iterations, options.max_iterations);
+  EXPECT_GT(summary.max_net_force, summary.force_threshold);
+  EXPECT_NE(summary.message.find("FIRE budget"), std::string::npos) << summary.message;
+}
+
 // Reductions are chunked in a fixed order: 1 and 2 threads give the same bits.
 TEST(Determinism, ThreadCountDoesNotChangeBits) {
   const double die_radius = 4.2 * kRadius;

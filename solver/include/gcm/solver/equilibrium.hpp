@@ -21,6 +21,7 @@ enum class Termination {
   no_nonlocal_equilibrium,  ///< the nonlocal fixed point has no solution at some iterate
   non_finite,               ///< NaN or Inf in positions or forces
   trust_region_collapsed,   ///< the trust radius fell below 1e-12 R: no descent possible
+  stalled,  ///< FIRE budget spent, then 20 Newton steps without a 10 % lower residual
 };
 std::string to_string(Termination termination);
 
