@@ -487,6 +487,14 @@ def needs_runs(result, report, laws):
     return runs
 
 
+def finding_number(finding, key):
+    """The finding's number `key` from tables.json, or InputError naming what is missing."""
+    value = finding["numbers"].get(key)
+    if not is_number(value):
+        raise InputError(f"tables: findings[{finding['id']}].numbers.{key}: missing key")
+    return value
+
+
 def check_crossover(report, finding):
     res = Result()
     expected = finding["numbers"].get("nonlocal_vs_hertz")
@@ -654,9 +662,7 @@ def check_wall_effect(report, finding):
 
 def check_ratio(report, finding):
     res = Result()
-    target = finding["numbers"].get("ratio")
-    if not is_number(target):
-        raise InputError("tables: findings[pw_pp_ratio].numbers.ratio: missing key")
+    target = finding_number(finding, "ratio")
     res.lines.append(f"Criterion: the mean over the jammed frames of forces.pw_pp_ratio (PW "
                      f"count / PP count) within {pct(target, 0)} ± 0.5 % (the paper's one digit), "
                      f"and \"almost constant\": (max − min) / mean <= {pct(RATIO_CONSTANT, 0)}. "
@@ -735,9 +741,7 @@ def high_mean(run, dist, name):
 
 def check_alpha_saturation(report, finding):
     res = Result()
-    target = finding["numbers"].get("alpha_pp")
-    if not is_number(target):
-        raise InputError("tables: findings[alpha_pp_saturation].numbers.alpha_pp: missing key")
+    target = finding_number(finding, "alpha_pp")
     tol = 0.05
     res.lines.append(f"Criterion: nonlocal runs, the inverse-variance weighted mean of alpha_PP "
                      f"(pp_force likelihood fits) over the frames with rho >= {HIGH_DENSITY}; "
@@ -784,9 +788,7 @@ def fit_value_row(run, fit, name, target, tol, res, label):
 
 def check_alpha_critical(report, finding):
     res = Result()
-    target = finding["numbers"].get("exponent")
-    if not is_number(target):
-        raise InputError("tables: findings[alpha_pp_critical].numbers.exponent: missing key")
+    target = finding_number(finding, "exponent")
     res.lines.append(f"Criterion: the report's alpha_pp law, alpha_PP − 1 = A (rho − rho_c)^kappa: "
                      f"the 95 % interval of kappa contains {target:g}.")
     rows = [fit_value_row(run, "alpha_pp", "kappa", target, 0.0, res, "kappa")
@@ -841,9 +843,7 @@ def check_gamma_pp(report, finding):
 
 def check_gamma_pw(report, finding):
     res = Result()
-    target = finding["numbers"].get("gamma_pw")
-    if not is_number(target):
-        raise InputError("tables: findings[gamma_pw].numbers.gamma_pw: missing key")
+    target = finding_number(finding, "gamma_pw")
     res.lines.append(f"Criterion: the reduced PW form holds gamma = 1 by construction, so the "
                      "free four-parameter fit (pw_free_force) decides: the weighted mean of its "
                      f"gamma over the jammed frames must reach {target:g} within its 95 % "
@@ -902,9 +902,7 @@ def pp_plateau_location(alpha, gamma):
 
 def check_plateau(report, finding):
     res = Result()
-    target = finding["numbers"].get("location")
-    if not is_number(target):
-        raise InputError("tables: findings[pp_plateau].numbers.location: missing key")
+    target = finding_number(finding, "location")
     tol = 0.05
     res.lines.append(f"Criterion: the PP force density of the paper's reduced form at the "
                      f"weighted means of alpha_PP and gamma_PP over rho >= {HIGH_DENSITY}: "
@@ -987,9 +985,7 @@ def scale_text(text, run, fit):
 
 def check_beta_nl(report, finding):
     res = Result()
-    low = finding["numbers"].get("beta_NL_min")
-    if not is_number(low):
-        raise InputError("tables: findings[beta_nl].numbers.beta_NL_min: missing key")
+    low = finding_number(finding, "beta_NL_min")
     res.lines.append(f"Criterion: nonlocal runs, punch and wall fits: beta_NL + half-width >= "
                      f"{low:g}.")
     rows = []
