@@ -9,9 +9,10 @@
 #   scripts/reproduce-paper.sh [--runs DIR] [--threads N] [--build DIR] [--out DIR]
 #                              [--no-simulate] [--no-plots]
 #
-# COST: HOURS PER RUN ON 2 CORES, NOT MINUTES. Measured on the 2-core development machine:
-# steps 1-39 of the Hertz nu = 0.35 run took 18 minutes, and the steps near jamming take 3
-# to 10+ minutes each; the nonlocal runs cost more (in the 800-sphere reference runs,
+# COST: TODAY THE RUNS DO NOT FINISH. Measured on the 2-core development machine: steps
+# 1-39 of the Hertz nu = 0.35 run took 18 minutes, steps 32-39 1-4 minutes each, and step
+# 40 (rho 0.622, where the bed jams) did not finish in hours: the relaxation slows down
+# critically at jamming (bench/RESULTS.md); the nonlocal runs cost more (in the 800-sphere reference runs,
 # reports/reference/README.md, 12 to 29 times the CPU time of the Hertz ones). Start it in
 # the background (nohup, tmux) and expect the four runs to take a long time.
 #
