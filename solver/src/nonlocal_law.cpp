@@ -97,6 +97,12 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   Eigen::MatrixXd delta_residual(count, std::max(depth, 1)), delta_image(count, std::max(depth, 1));
   int history = 0;  // columns in use
   int next = 0;     // ring-buffer slot to write
+  // Gram matrix of the delta_residual columns in use: only the row of the newest column
+  // changes from one iteration to the next.
+  Eigen::MatrixXd gram(std::max(depth, 1), std::max(depth, 1));
+  auto column_dot = [&](const double* a, const double* b) {
+    return detail::deterministic_sum(count, [&](int k) { return a[k] * b[k]; });
+  };
   double best = INFINITY;
 
   for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
@@ -123,7 +129,10 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
       return summary;
     }
     const double norm = residual.cwiseAbs().maxCoeff();
-    if (norm > 100.0 * best) history = 0;  // Anderson went astray: restart its history
+    if (norm > 100.0 * best) {  // Anderson went astray: restart its history
+      history = 0;
+      next = 0;  // the columns in use are always 0 .. history - 1
+    }
     best = std::min(best, norm);
 
     if (depth == 0) {
@@ -133,8 +142,12 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     if (iteration > 1) {
       delta_residual.col(next) = residual - previous_residual;
       delta_image.col(next) = image - previous_image;
-      next = (next + 1) % depth;
       history = std::min(history + 1, depth);
+      const double* newest = delta_residual.col(next).data();
+      for (int b = 0; b < history; ++b) {
+        gram(next, b) = gram(b, next) = column_dot(newest, delta_residual.col(b).data());
+      }
+      next = (next + 1) % depth;
     }
     previous_residual = residual;
     previous_image = image;
@@ -145,22 +158,15 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     // Type-II Anderson: gamma = argmin |f - dF gamma|, x <- T(x) - dG gamma, from the
     // normal equations of the small history (history x history). A QR of the tall
     // count x history block copied it and allocated its workspace at every iteration:
-    // on the 40,000-sphere benchmark bed the allocations (page faults, memset) cost more
-    // than the fixed point itself. The products are chunked sums: bit-identical for
+    // on the 40,000-sphere benchmark bed the allocations (page faults, memset) were about
+    // half of the fixed point's time. The products are chunked sums: bit-identical for
     // any thread count.
-    Eigen::MatrixXd gram(history, history);
     Eigen::VectorXd projection(history);
     for (int a = 0; a < history; ++a) {
-      const double* column_a = delta_residual.col(a).data();
-      for (int b = 0; b <= a; ++b) {
-        const double* column_b = delta_residual.col(b).data();
-        gram(a, b) = gram(b, a) =
-            detail::deterministic_sum(count, [&](int k) { return column_a[k] * column_b[k]; });
-      }
-      projection[a] =
-          detail::deterministic_sum(count, [&](int k) { return column_a[k] * residual[k]; });
+      projection[a] = column_dot(delta_residual.col(a).data(), residual.data());
     }
-    const Eigen::VectorXd weights = gram.colPivHouseholderQr().solve(projection);
+    const Eigen::VectorXd weights =
+        gram.topLeftCorner(history, history).colPivHouseholderQr().solve(projection);
 #pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
     for (int c = 0; c < count; ++c) {
       double correction = 0.0;

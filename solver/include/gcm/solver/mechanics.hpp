@@ -30,10 +30,10 @@ namespace gcm::solver {
 enum class Stiffness { none, exact, convex, backbone };
 
 /// The contact energy. `hertz` is the law's, (2/5) n_H delta^(5/2). `harmonic`,
-/// (1/2) k delta^2 with k = harmonic_stiffness, is a surrogate the solver minimises to
-/// remove overlaps: its stiffness does not vanish at contact, so Newton converges
-/// quadratically to a packing without overlaps where one exists (below jamming, where
-/// such a packing is the Hertz equilibrium too), and to a nearby jammed state otherwise.
+/// (1/2) k delta^2 with k = harmonic_stiffness, is a surrogate the solver relaxes (FIRE)
+/// to remove overlaps below jamming, where a packing without overlaps is the Hertz
+/// equilibrium too: its stiffness does not vanish at contact, so the overlaps go faster
+/// than on the Hertz energy.
 enum class Potential { hertz, harmonic };
 
 /// Stiffness of the harmonic surrogate: the Hertz stiffness dP/d(delta) at the overlap
