@@ -27,6 +27,13 @@ constexpr int kNoProgressSteps = 20;
 constexpr int kSurrogateIterations = 5000;
 constexpr int kCheckEvery = 10;
 
+// During FIRE under the nonlocal law gNL is solved to kFixedPointForcing x the last
+// relative residual (max |net force| / mean P), and never looser than
+// kFixedPointLoosest: a relative gNL error tau moves a contact force by about
+// 1.5 tau max(g) / g, so the net forces by tens of tau mean P.
+constexpr double kFixedPointForcing = 1e-3;
+constexpr double kFixedPointLoosest = 1e-4;
+
 // The Newton model: the exact stiffness on the load-bearing backbone, the convex one
 // at particles with fewer than four contacts (see Stiffness::backbone). The exact
 // model everywhere stops CG at the first unstable particle; the convex one everywhere
@@ -247,9 +254,9 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   const double max_trust = radius;
   double trust = options.trust_radius * radius;
 
-  auto solve_nonlocal = [&]() {
+  auto solve_nonlocal = [&](double tolerance = 0.0) {
     const auto t0 = Clock::now();
-    NonlocalSummary result = law.solve_nonlocal(state.network, state.nonlocal);
+    NonlocalSummary result = law.solve_nonlocal(state.network, state.nonlocal, tolerance);
     summary.seconds_nonlocal += seconds_since(t0);
     summary.nonlocal_iterations += result.iterations;
     return result;
@@ -362,19 +369,33 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         }
         continue;
       }
-      if (!solve_nonlocal().converged) return false;
+      // gNL only as exact as the forces it feeds: to kFixedPointForcing of the last
+      // residual (an inexact evaluation, like inexact Newton's forcing term), exact
+      // before the phase may end. On the 400-sphere example the fixed point to 1e-12 at
+      // every FIRE iteration was 97 % of the nonlocal run's fixed-point iterations.
+      const double loose = std::min(kFixedPointForcing * summary.residual, kFixedPointLoosest);
+      if (!solve_nonlocal(loose).converged) return false;
       evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
       measure();
       mass = mass.cwiseMax(local_stiffness(state.mechanics));
       if (!std::isfinite(summary.max_net_force)) return false;
-      if (summary.max_net_force <=
-          std::max(summary.force_threshold, relaxation_target * summary.mean_contact_force)) {
-        break;
+      auto relaxed = [&]() {
+        return summary.max_net_force <=
+               std::max(summary.force_threshold, relaxation_target * summary.mean_contact_force);
+      };
+      if (relaxed()) {
+        if (!solve_nonlocal().converged) return false;
+        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+        measure();
+        if (relaxed()) break;
       }
     }
     // After the surrogate the caller refreshes gNL and evaluates the model itself.
     if (surrogate) return true;
     relaxation_target *= 0.1;
+    // The budget may have ended on a loose gNL: the model and criterion need the exact one
+    // (one fixed-point iteration when the phase ended relaxed, already exact).
+    if (!solve_nonlocal().converged) return false;
     evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
     measure();
     return true;

@@ -5,7 +5,7 @@
 namespace gcm::solver {
 
 NonlocalSummary HertzLaw::solve_nonlocal(const ContactNetwork& network,
-                                         std::vector<double>& nonlocal) const {
+                                         std::vector<double>& nonlocal, double) const {
   nonlocal.assign(network.size(), 0.0);
   return {};
 }

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "gcm/solver/hertz.hpp"
 #include "reduction.hpp"
@@ -13,8 +14,11 @@ namespace gcm::solver {
 namespace {
 
 // The linear map gNL = A P: for contact c, A's row lists (k, C_p(c,k)) over both
-// particle ends p of c and every other contact k of p. Positions are fixed during a
-// solve, so A is built once per call.
+// particle ends p of c (first, then second) and every other contact k of p, in the
+// order of p's incidence list. Positions are fixed during a solve, so A is built once
+// per call; C_p(c,k) = C_p(k,c), so each pair of contacts at a particle is computed
+// once and written into both rows (half the square roots and divisions; the build
+// was 40 % of a nonlocal run's time at one build per FIRE iteration).
 struct Coupling {
   std::vector<int> offset;
   std::vector<int> contact;
@@ -24,38 +28,47 @@ struct Coupling {
 
 Coupling build_coupling(const ContactNetwork& network, double min_half_angle_sine) {
   const int count = network.size();
+  const int particles = network.particle_count();
+  auto others = [&](int p) { return static_cast<int>(network.contacts_of(p).size()) - 1; };
   Coupling coupling;
   coupling.offset.assign(count + 1, 0);
-  auto ends = [&](int c, auto&& visit) {
-    visit(network.first[c]);
-    if (!is_wall(network.second[c])) visit(network.second[c]);
-  };
   for (int c = 0; c < count; ++c) {
-    int n = 0;
-    ends(c, [&](int p) { n += static_cast<int>(network.contacts_of(p).size()) - 1; });
-    coupling.offset[c + 1] = coupling.offset[c] + n;
+    const int second = network.second[c];
+    coupling.offset[c + 1] =
+        coupling.offset[c] + others(network.first[c]) + (is_wall(second) ? 0 : others(second));
   }
+  // Where the entries of contact c seen from its end p start.
+  auto segment = [&](int c, int p) {
+    return coupling.offset[c] + (p == network.first[c] ? 0 : others(network.first[c]));
+  };
   coupling.contact.resize(coupling.offset[count]);
   coupling.compliance.resize(coupling.offset[count]);
   int clamped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : clamped) if (count >= detail::kParallelMin)
-  for (int c = 0; c < count; ++c) {
-    int out = coupling.offset[c];
-    ends(c, [&](int p) {
+  for (int p = 0; p < particles; ++p) {
+    const std::span<const int> incident = network.contacts_of(p);
+    const int size = static_cast<int>(incident.size());
+    for (int a = 0; a < size; ++a) {
+      const int c = incident[a];
       const Eigen::Vector3d dc = network.direction(c, p);
-      for (int k : network.contacts_of(p)) {
-        if (k == c) continue;
+      const int row_c = segment(c, p);
+      for (int b = a + 1; b < size; ++b) {
+        const int k = incident[b];
         // s = sin(theta/2) = |d_c - d_k| / 2 for unit directions: no trigonometry.
         double s = 0.5 * (dc - network.direction(k, p)).norm();
         if (s < min_half_angle_sine) {
           s = min_half_angle_sine;
-          ++clamped;
+          clamped += 2;
         }
-        coupling.contact[out] = k;
-        coupling.compliance[out] = nonlocal_compliance(network.material[p], network.radius[p], s);
-        ++out;
+        const double value = nonlocal_compliance(network.material[p], network.radius[p], s);
+        // Row c skips c itself (at a < b); row k skips k (at b > a).
+        const int in_c = row_c + b - 1, in_k = segment(k, p) + a;
+        coupling.contact[in_c] = k;
+        coupling.compliance[in_c] = value;
+        coupling.contact[in_k] = c;
+        coupling.compliance[in_k] = value;
       }
-    });
+    }
   }
   coupling.clamped = clamped;
   return coupling;
@@ -64,7 +77,7 @@ Coupling build_coupling(const ContactNetwork& network, double min_half_angle_sin
 }  // namespace
 
 NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
-                                            std::vector<double>& nonlocal) const {
+                                            std::vector<double>& nonlocal, double tolerance) const {
   const int count = network.size();
   nonlocal.resize(count, 0.0);
   NonlocalSummary summary;
@@ -124,7 +137,7 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     const double scale = std::max(largest_overlap, 1e-15 * mean_radius);
     const double change = residual.cwiseAbs().maxCoeff() / scale;
     summary.change = change;
-    if (change <= options_.tolerance) {
+    if (change <= std::max(options_.tolerance, tolerance)) {
       Eigen::Map<Eigen::VectorXd>(nonlocal.data(), count) = image;
       return summary;
     }

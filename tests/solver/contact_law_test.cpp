@@ -155,6 +155,32 @@ SmallCluster small_cluster() {
   return cluster;
 }
 
+// A looser tolerance (the relaxation's inexact evaluations) stops the fixed point
+// earlier with a change within it; a tighter one than the law's changes nothing.
+TEST(NonlocalLaw, LooseToleranceStopsEarlierAndNeverTightensTheLaws) {
+  const auto law = make_contact_law("nonlocal");
+  const SmallCluster cluster = small_cluster();
+  EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
+  ASSERT_TRUE(evaluate_state(state, *law).converged);
+  auto solve = [&](double tolerance) {
+    std::vector<double> nonlocal(state.network.size(), 0.0);
+    const NonlocalSummary summary = law->solve_nonlocal(state.network, nonlocal, tolerance);
+    EXPECT_TRUE(summary.converged) << tolerance;
+    return std::pair{summary, nonlocal};
+  };
+  const auto [exact, exact_gap] = solve(0.0);
+  const auto [loose, loose_gap] = solve(1e-4);
+  const auto [tight, tight_gap] = solve(1e-20);
+  EXPECT_LE(exact.change, NonlocalOptions{}.tolerance);
+  EXPECT_LE(loose.change, 1e-4);
+  EXPECT_LT(loose.iterations, exact.iterations);
+  EXPECT_EQ(tight.iterations, exact.iterations);
+  EXPECT_EQ(tight_gap, exact_gap);
+  double largest = 0.0;
+  for (double value : exact_gap) largest = std::max(largest, std::abs(value));
+  ASSERT_GT(largest, 0.0) << "the cluster's contacts must interact";
+}
+
 class LawContract : public ::testing::TestWithParam<ContactLawEntry> {};
 
 // V8: K = dF/dx at frozen gNL equals central differences of the net forces. Step

@@ -31,8 +31,12 @@ class ContactLaw {
   virtual double reach(double mean_radius) const = 0;
   /// Solves gNL for every contact of `network` at its current kinematics.
   /// `nonlocal` has network.size() entries: the warm start on entry, the solution on exit.
+  /// `tolerance` loosens the law's own convergence tolerance (the larger of the two is
+  /// used) for intermediate evaluations, such as a relaxation far from equilibrium;
+  /// 0 = the law's tolerance, as for every result.
   virtual NonlocalSummary solve_nonlocal(const ContactNetwork& network,
-                                         std::vector<double>& nonlocal) const = 0;
+                                         std::vector<double>& nonlocal,
+                                         double tolerance = 0.0) const = 0;
 };
 
 /// One row of the registry: a name and a factory.

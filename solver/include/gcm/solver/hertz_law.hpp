@@ -9,8 +9,8 @@ class HertzLaw final : public ContactLaw {
  public:
   std::string_view name() const override { return "hertz"; }
   double reach(double) const override { return 0.0; }
-  NonlocalSummary solve_nonlocal(const ContactNetwork& network,
-                                 std::vector<double>& nonlocal) const override;
+  NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
+                                 double tolerance = 0.0) const override;
 };
 
 }  // namespace gcm::solver

@@ -15,8 +15,8 @@ class NonlocalLaw final : public ContactLaw {
   explicit NonlocalLaw(const NonlocalOptions& options) : options_(options) {}
   std::string_view name() const override { return "nonlocal"; }
   double reach(double mean_radius) const override { return options_.near_gap * mean_radius; }
-  NonlocalSummary solve_nonlocal(const ContactNetwork& network,
-                                 std::vector<double>& nonlocal) const override;
+  NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
+                                 double tolerance = 0.0) const override;
   const NonlocalOptions& options() const { return options_; }
 
  private:
