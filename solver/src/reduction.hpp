@@ -12,12 +12,17 @@ inline constexpr int kChunk = 2048;
 // Loops shorter than this run on one thread: a parallel region costs more than it
 // saves, and small packings would spend their time waiting for threads.
 inline constexpr int kParallelMin = 4096;
+// Sums shorter than this run on one thread (the chunks, hence the bits, stay the same):
+// a chunk is about a microsecond of work, and a parallel region for two of them cost
+// more than it saved. The 400-sphere nonlocal example (2,400 contacts, two chunks per
+// Anderson dot product) took 3.7x longer on two threads than on one under ASan.
+inline constexpr int kParallelSumMin = 8 * kChunk;
 
 template <typename Term>
 double deterministic_sum(int count, Term&& term) {
   const int chunks = (count + kChunk - 1) / kChunk;
   std::vector<double> partial(static_cast<std::size_t>(chunks), 0.0);
-#pragma omp parallel for schedule(static) if (chunks > 1)
+#pragma omp parallel for schedule(static) if (count >= kParallelSumMin)
   for (int chunk = 0; chunk < chunks; ++chunk) {
     double sum = 0.0;
     const int end = std::min(count, (chunk + 1) * kChunk);
