@@ -387,6 +387,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         if (!solve_nonlocal().converged) return false;
         evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
         measure();
+        if (!std::isfinite(summary.max_net_force)) return false;
         if (relaxed()) break;
       }
     }

@@ -5,7 +5,8 @@
 namespace gcm::solver {
 
 NonlocalSummary HertzLaw::solve_nonlocal(const ContactNetwork& network,
-                                         std::vector<double>& nonlocal, double) const {
+                                         std::vector<double>& nonlocal,
+                                         double /*tolerance*/) const {
   nonlocal.assign(network.size(), 0.0);
   return {};
 }

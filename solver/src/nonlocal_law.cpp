@@ -62,7 +62,8 @@ Coupling build_coupling(const ContactNetwork& network, double min_half_angle_sin
         }
         const double value = nonlocal_compliance(network.material[p], network.radius[p], s);
         // Row c skips c itself (at a < b); row k skips k (at b > a).
-        const int in_c = row_c + b - 1, in_k = segment(k, p) + a;
+        const int in_c = row_c + b - 1;
+        const int in_k = segment(k, p) + a;
         coupling.contact[in_c] = k;
         coupling.compliance[in_c] = value;
         coupling.contact[in_k] = c;
@@ -86,6 +87,9 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   summary.clamped_angles = coupling.clamped;
   const double mean_radius = network.radius.mean();
   const double divergence_limit = options_.divergence_radii * mean_radius;
+  // Only ever looser than the law's own; NaN, infinite or negative requests fall back to it.
+  const double stop =
+      tolerance > options_.tolerance && std::isfinite(tolerance) ? tolerance : options_.tolerance;
 
   Eigen::VectorXd force(count);
   // T(gNL) = A P(g + gNL).
@@ -137,7 +141,7 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     const double scale = std::max(largest_overlap, 1e-15 * mean_radius);
     const double change = residual.cwiseAbs().maxCoeff() / scale;
     summary.change = change;
-    if (change <= std::max(options_.tolerance, tolerance)) {
+    if (change <= stop) {
       Eigen::Map<Eigen::VectorXd>(nonlocal.data(), count) = image;
       return summary;
     }

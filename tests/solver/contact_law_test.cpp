@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "fixtures.hpp"
@@ -156,12 +157,18 @@ SmallCluster small_cluster() {
 }
 
 // A looser tolerance (the relaxation's inexact evaluations) stops the fixed point
-// earlier with a change within it; a tighter one than the law's changes nothing.
-TEST(NonlocalLaw, LooseToleranceStopsEarlierAndNeverTightensTheLaws) {
+// earlier, within that tolerance of the solution; a tighter one than the law's, or a
+// NaN, infinite or negative one, changes nothing.
+TEST(NonlocalLaw, LooseToleranceStopsEarlierAndNothingTightensTheLaws) {
   const auto law = make_contact_law("nonlocal");
   const SmallCluster cluster = small_cluster();
   EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
   ASSERT_TRUE(evaluate_state(state, *law).converged);
+  double largest_overlap = 0.0;
+  for (int c = 0; c < state.network.size(); ++c) {
+    largest_overlap = std::max(largest_overlap, state.network.gap[c] + state.nonlocal[c]);
+  }
+  ASSERT_GT(largest_overlap, 0.0) << "the cluster's contacts must interact";
   auto solve = [&](double tolerance) {
     std::vector<double> nonlocal(state.network.size(), 0.0);
     const NonlocalSummary summary = law->solve_nonlocal(state.network, nonlocal, tolerance);
@@ -170,15 +177,20 @@ TEST(NonlocalLaw, LooseToleranceStopsEarlierAndNeverTightensTheLaws) {
   };
   const auto [exact, exact_gap] = solve(0.0);
   const auto [loose, loose_gap] = solve(1e-4);
-  const auto [tight, tight_gap] = solve(1e-20);
   EXPECT_LE(exact.change, NonlocalOptions{}.tolerance);
   EXPECT_LE(loose.change, 1e-4);
   EXPECT_LT(loose.iterations, exact.iterations);
-  EXPECT_EQ(tight.iterations, exact.iterations);
-  EXPECT_EQ(tight_gap, exact_gap);
-  double largest = 0.0;
-  for (double value : exact_gap) largest = std::max(largest, std::abs(value));
-  ASSERT_GT(largest, 0.0) << "the cluster's contacts must interact";
+  // The last change bounds the error by change q / (1 - q) for a map contracting by q;
+  // 10x the tolerance allows q up to 0.9 (Anderson does better on this cluster).
+  for (int c = 0; c < state.network.size(); ++c) {
+    EXPECT_NEAR(loose_gap[c], exact_gap[c], 10 * 1e-4 * largest_overlap) << "contact " << c;
+  }
+  for (double ignored : {1e-20, -1.0, std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::infinity()}) {
+    const auto [summary, gap] = solve(ignored);
+    EXPECT_EQ(summary.iterations, exact.iterations) << ignored;
+    EXPECT_EQ(gap, exact_gap) << ignored;
+  }
 }
 
 class LawContract : public ::testing::TestWithParam<ContactLawEntry> {};

@@ -33,7 +33,8 @@ class ContactLaw {
   /// `nonlocal` has network.size() entries: the warm start on entry, the solution on exit.
   /// `tolerance` loosens the law's own convergence tolerance (the larger of the two is
   /// used) for intermediate evaluations, such as a relaxation far from equilibrium;
-  /// 0 = the law's tolerance, as for every result.
+  /// 0 (or NaN, inf, negative) = the law's tolerance, as for every result. The default
+  /// argument lives here only: calls go through ContactLaw.
   virtual NonlocalSummary solve_nonlocal(const ContactNetwork& network,
                                          std::vector<double>& nonlocal,
                                          double tolerance = 0.0) const = 0;

@@ -10,7 +10,7 @@ class HertzLaw final : public ContactLaw {
   std::string_view name() const override { return "hertz"; }
   double reach(double) const override { return 0.0; }
   NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
-                                 double tolerance = 0.0) const override;
+                                 double tolerance) const override;
 };
 
 }  // namespace gcm::solver

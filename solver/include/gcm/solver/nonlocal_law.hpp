@@ -16,7 +16,7 @@ class NonlocalLaw final : public ContactLaw {
   std::string_view name() const override { return "nonlocal"; }
   double reach(double mean_radius) const override { return options_.near_gap * mean_radius; }
   NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
-                                 double tolerance = 0.0) const override;
+                                 double tolerance) const override;
   const NonlocalOptions& options() const { return options_; }
 
  private:
