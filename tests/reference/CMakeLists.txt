@@ -20,7 +20,9 @@ set_tests_properties(gcm_reference.compare PROPERTIES LABELS reference TIMEOUT 6
 # scripts/compare-paper.py) must be what the committed report.json gives, and the script
 # must refuse malformed input. Python 3 only, seconds, no simulation: always registered;
 # without a Python 3 interpreter they are registered disabled, so that ctest lists them as
-# not run instead of leaving them out silently.
+# not run instead of leaving them out silently. The timeout guards against a hang: the
+# malformed-input test runs the script 22 times, 20-36 s in earlier runs, and took more
+# than 60 s in a release `ctest -j2` beside a sanitizer test run.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   set(gcm_python ${Python3_EXECUTABLE})
@@ -37,7 +39,7 @@ set_tests_properties(gcm_reference.comparison_regenerates
                      gcm_reference.comparison_rejects_malformed PROPERTIES
                      ENVIRONMENT "PYTHON=${gcm_python}"
                      LABELS reference
-                     TIMEOUT 60)
+                     TIMEOUT 300)
 if(NOT Python3_Interpreter_FOUND)
   set_tests_properties(gcm_reference.comparison_regenerates
                        gcm_reference.comparison_rejects_malformed PROPERTIES DISABLED TRUE)
