@@ -373,21 +373,23 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       // residual (an inexact evaluation, like inexact Newton's forcing term), exact
       // before the phase may end. On the 400-sphere example the fixed point to 1e-12 at
       // every FIRE iteration was 97 % of the nonlocal run's fixed-point iterations.
-      const double loose = std::min(kFixedPointForcing * summary.residual, kFixedPointLoosest);
-      if (!solve_nonlocal(loose).converged) return false;
-      evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
-      measure();
-      mass = mass.cwiseMax(local_stiffness(state.mechanics));
-      if (!std::isfinite(summary.max_net_force)) return false;
+      // The law's forces at gNL to `tolerance`; false when gNL or the forces fail.
+      auto evaluate_law = [&](double tolerance) {
+        if (!solve_nonlocal(tolerance).converged) return false;
+        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+        measure();
+        return std::isfinite(summary.max_net_force);
+      };
       auto relaxed = [&]() {
         return summary.max_net_force <=
                std::max(summary.force_threshold, relaxation_target * summary.mean_contact_force);
       };
+      if (!evaluate_law(std::min(kFixedPointForcing * summary.residual, kFixedPointLoosest))) {
+        return false;
+      }
+      mass = mass.cwiseMax(local_stiffness(state.mechanics));
       if (relaxed()) {
-        if (!solve_nonlocal().converged) return false;
-        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
-        measure();
-        if (!std::isfinite(summary.max_net_force)) return false;
+        if (!evaluate_law(0.0)) return false;
         if (relaxed()) break;
       }
     }

@@ -14,8 +14,9 @@ inline constexpr int kChunk = 2048;
 inline constexpr int kParallelMin = 4096;
 // Sums shorter than this run on one thread (the chunks, hence the bits, stay the same):
 // a chunk is about a microsecond of work, and a parallel region for two of them cost
-// more than it saved. The 400-sphere nonlocal example (2,400 contacts, two chunks per
-// Anderson dot product) took 3.7x longer on two threads than on one under ASan.
+// more than it saved. The 400-sphere nonlocal example (its only sums of two chunks or
+// more are Anderson's dot products over the candidate contacts) took 3.7x longer on two
+// threads than on one under ASan.
 inline constexpr int kParallelSumMin = 8 * kChunk;
 
 template <typename Term>
