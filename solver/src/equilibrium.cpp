@@ -22,9 +22,21 @@ constexpr int kStallSteps = 5;
 // before the solve gives up (Termination::stalled).
 constexpr int kNoProgressSteps = 20;
 
-// The harmonic relaxation of a packing below jamming: at most this many FIRE
-// iterations, the law's criterion checked every kCheckEvery.
-constexpr int kSurrogateIterations = 5000;
+// The harmonic relaxation of a packing below jamming runs in windows of kSurrogateWindow
+// FIRE iterations, the law's criterion checked every kCheckEvery, and earns another
+// window while the last one brought its lowest energy below kSurrogateProgress x the
+// lowest before. A packing that can still rearrange sheds its overlaps geometrically
+// until it meets the criterion; one that has jammed keeps a positive energy, stops
+// earning windows and goes on to Newton from near its jammed state. At the jamming step
+// of a 10,000-sphere bed (rho 0.612 -> 0.615) the energy fell by 0.5-0.87 per window for
+// 173,000 iterations and met the floor (28,500 contacts left at the end, for 30,000
+// degrees of freedom), where Hertz FIRE after one window would have needed millions
+// (its forces fall only as a power of time there). The next step (rho 0.618) levelled
+// off with 30,490 contacts: jammed. Whether the contacts outnumber the degrees of
+// freedom does not tell the two apart early: the 40,000-sphere bed at rho 0.622 had
+// 118,691 contacts for 118,467 after one window, and its energy still fell 15-fold.
+constexpr int kSurrogateWindow = 5000;
+constexpr double kSurrogateProgress = 0.9;
 constexpr int kCheckEvery = 10;
 
 // During FIRE under the nonlocal law gNL is solved to kFixedPointForcing x the last
@@ -314,7 +326,11 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   Mechanics law_mechanics;
   auto relax = [&](Potential potential) -> bool {
     const bool surrogate = potential == Potential::harmonic;
-    int budget = surrogate ? std::min(kSurrogateIterations, relaxation_budget) : relaxation_budget;
+    // The surrogate's first window draws on the FIRE budget; the windows it earns by its
+    // progress do not.
+    int budget = surrogate ? std::min(kSurrogateWindow, relaxation_budget) : relaxation_budget;
+    bool first_window = true;
+    double lowest_energy = INFINITY, lowest_before_window = state.mechanics.energy;
     const int particles = state.network.particle_count();
     Eigen::VectorXd mass = local_stiffness(state.mechanics);
     // Time steps in units of the local period (masses = local stiffness). With these
@@ -329,7 +345,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     auto x = [&]() { return Eigen::Map<Eigen::VectorXd>(state.positions.data(), 3 * particles); };
     while (budget > 0) {
       --budget;
-      --relaxation_budget;
+      if (!surrogate || first_window) --relaxation_budget;
       ++summary.relaxation_iterations;
       const Eigen::VectorXd force = flat(state.mechanics.net_force);
       const double power = detail::dot(force, velocity);
@@ -362,6 +378,15 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
                            potential);
         mass = mass.cwiseMax(local_stiffness(state.mechanics));
         if (!std::isfinite(state.mechanics.max_net_force())) return false;
+        lowest_energy = std::min(lowest_energy, state.mechanics.energy);
+        if (budget == 0) {
+          // Another window while the last one removed overlaps.
+          if (lowest_energy < kSurrogateProgress * lowest_before_window) {
+            budget = kSurrogateWindow;
+            first_window = false;
+            lowest_before_window = lowest_energy;
+          }
+        }
         if (summary.relaxation_iterations % kCheckEvery == 0) {
           evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, law_mechanics);
           measure_of(law_mechanics);
