@@ -137,6 +137,52 @@ TEST(Equilibrium, StalledNewtonWithoutFireBudgetGivesUpEarly) {
   EXPECT_NE(summary.message.find("FIRE budget"), std::string::npos) << summary.message;
 }
 
+// One step of the loose bed (rho about 0.40) from its unloaded first frame to rho, with
+// a FIRE budget of `budget` iterations.
+StepReport one_step_from_unloaded_bed(double rho, int budget) {
+  const double die_radius = 4.2 * kRadius;
+  const Packing bed = test::loose_lattice(6, die_radius, 2.15, 0.06, 0.35, 7);
+  const Die die = test::die_around(bed, die_radius);
+  const auto law = make_contact_law("hertz");
+  EquilibriumOptions options;
+  options.relaxation_iterations = budget;
+  CompactionOptions compaction;
+  compaction.steps = 1;
+  compaction.final_relative_density = rho;
+  compaction.max_bisections = 0;
+  const std::vector<double> heights = punch_schedule(bed, die, compaction);
+  const Frame frame = initial_frame(bed, die, *law, options);
+  Frame next;
+  StepReport report;
+  compaction_step(frame, bed.materials, heights[1], *law, compaction, options, next, report);
+  return report;
+}
+
+// Below jamming the harmonic relaxation goes on past its first window (here the whole
+// FIRE budget of 50 iterations) while it removes overlaps, and alone reaches the
+// absolute floor: no Newton step, no Hertz FIRE (the budget was spent).
+TEST(Equilibrium, HarmonicRelaxationEarnsWindowsWhileItRemovesOverlaps) {
+  const int budget = 50;
+  const StepReport report = one_step_from_unloaded_bed(0.5, budget);
+  const EquilibriumSummary& summary = report.equilibrium;
+  ASSERT_TRUE(summary.converged()) << summary.message;
+  EXPECT_TRUE(summary.floor_criterion);
+  EXPECT_EQ(summary.iterations, 0);
+  EXPECT_EQ(summary.relaxation_phases, 0);
+  EXPECT_GT(summary.relaxation_iterations, budget);
+}
+
+// Past jamming the surrogate keeps a positive energy: it stops earning windows within a
+// few of them and Newton finishes on the law's relative criterion.
+TEST(Equilibrium, JammedBedLeavesTheHarmonicRelaxationForNewton) {
+  const StepReport report = one_step_from_unloaded_bed(0.75, 50000);
+  const EquilibriumSummary& summary = report.equilibrium;
+  ASSERT_TRUE(summary.converged()) << summary.message;
+  EXPECT_FALSE(summary.floor_criterion);
+  EXPECT_GT(summary.iterations, 0);
+  EXPECT_LE(summary.residual, 1e-9);
+}
+
 // Reductions are chunked in a fixed order: 1 and 2 threads give the same bits.
 TEST(Determinism, ThreadCountDoesNotChangeBits) {
   const double die_radius = 4.2 * kRadius;
