@@ -1,6 +1,7 @@
 // gcm-simulate --config FILE --out DIR [--resume] [--threads N] [--quiet]
 #include <fmt/format.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "gcm/core/error.hpp"
 #include "gcm/io/config_io.hpp"
 #include "gcm/io/provenance.hpp"
+#include "gcm/solver/stop_request.hpp"
 #include "progress.hpp"
 #include "simulation.hpp"
 
@@ -29,8 +31,11 @@ equilibria and writes one frame per load step to DIR (run.json, frames/*.h5).
   --help         this text
   --version      version and build
 
-Exit status: 0 complete, 1 a step failed (run.json says why) or an I/O error,
-2 bad input (config, packing file, command line).
+SIGINT or SIGTERM stops the run within one solver iteration: run.json says so and
+the frames written stay complete (--resume continues); a second one kills at once.
+
+Exit status: 0 complete, 1 a step failed or the run was interrupted (run.json says
+why) or an I/O error, 2 bad input (config, packing file, command line).
 )";
 
 struct UsageError : gcm::InputError {
@@ -73,9 +78,19 @@ std::string one_line(std::string_view text) {
   return line;
 }
 
+// SIGINT and SIGTERM ask the solver to stop (it ends within one iteration, run.json
+// says "failed" with why, and the frames so far stay complete); a second one of the same
+// signal kills at once.
+void on_stop_signal(int number) {
+  gcm::solver::request_stop();
+  std::signal(number, SIG_DFL);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   gcm::apps::SimulationRequest request;
   std::string config_file;
   bool quiet = false;

@@ -19,6 +19,7 @@
 #include "gcm/io/vtk_writer.hpp"
 #include "gcm/solver/compaction.hpp"
 #include "gcm/solver/contact_law.hpp"
+#include "gcm/solver/stop_request.hpp"
 
 namespace gcm::apps {
 namespace {
@@ -205,12 +206,28 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
     packing.materials = materials;
     const std::vector<double> heights = solver::punch_schedule(packing, bed_die, config.compaction);
     const int steps = static_cast<int>(heights.size()) - 1;
+    // A stop request (SIGINT, SIGTERM) ends the run between frames or inside a solve;
+    // either way the frames written so far are complete and --resume continues.
+    auto interrupted = [&](int last_complete) {
+      const std::string reason = fmt::format(
+          "interrupted by a signal (SIGINT or SIGTERM); frames up to step {} are complete, "
+          "--resume continues the run",
+          last_complete);
+      run->set_status(io::RunStatus::failed, reason);
+      progress.finish();
+      progress.message(reason);
+      return 1;
+    };
     for (int step = current->step + 1; step <= steps; ++step) {
+      if (solver::stop_requested()) return interrupted(current->step);
       Frame next;
       solver::StepReport report;
       const bool ok = solver::compaction_step(*current, materials, heights[step], *law,
                                               config.compaction, config.solver, next, report);
       const solver::EquilibriumSummary& equilibrium = report.equilibrium;
+      if (!ok && equilibrium.termination == solver::Termination::interrupted) {
+        return interrupted(current->step);
+      }
       if (!ok) {
         const std::string reason = fmt::format(
             "step {} failed after {} bisections: {} ({})", step, config.compaction.max_bisections,

@@ -170,6 +170,8 @@ bool compaction_step(const Frame& previous, const std::vector<Material>& materia
       ok = summary.converged();
     }
     report.equilibrium = total;
+    // Bisection would only repeat the interrupted solve.
+    if (!ok && total.termination == Termination::interrupted) break;
     if (!ok) continue;
     next = make_frame(state, report.step, law.name(), total.residual, true);
     next.packing.material = previous.packing.material;

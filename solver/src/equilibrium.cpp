@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "gcm/solver/stop_request.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
@@ -218,6 +219,8 @@ std::string to_string(Termination termination) {
       return "trust_region_collapsed";
     case Termination::stalled:
       return "stalled";
+    case Termination::interrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -343,7 +346,8 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     int positive = 0;
     Eigen::VectorXd velocity = Eigen::VectorXd::Zero(3 * particles);
     auto x = [&]() { return Eigen::Map<Eigen::VectorXd>(state.positions.data(), 3 * particles); };
-    while (budget > 0) {
+    // A stop request ends the phase where it is; the Newton loop then reports it.
+    while (budget > 0 && !stop_requested()) {
       --budget;
       if (!surrogate || first_window) --relaxation_budget;
       ++summary.relaxation_iterations;
@@ -462,6 +466,11 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       return finish(Termination::converged,
                     fmt::format("max net force {:.3e} N <= {:.3e} N", summary.max_net_force,
                                 summary.force_threshold));
+    }
+    if (stop_requested()) {
+      return finish(Termination::interrupted,
+                    fmt::format("stop requested: max net force {:.3e} N > {:.3e} N",
+                                summary.max_net_force, summary.force_threshold));
     }
     // With the FIRE budget spent nothing else can rescue a stalled Newton: give up
     // after kNoProgressSteps steps that did not lower the residual by 10 % (at the

@@ -158,6 +158,41 @@ TEST(KillResume, RandomKillsEndBitIdenticalToUninterruptedRun) {
   RecordProperty("kills_during_writes", kills_during_writes);
 }
 
+// SIGTERM or SIGINT mid-run: the solver stops within an iteration, the process exits
+// with status 1, run.json says "failed" and why, the frames it lists are complete, and
+// --resume ends with the frames of an uninterrupted run, bit for bit.
+TEST(StopSignal, EndsTheRunCleanlyAndResumeCompletesIt) {
+  const ScratchDir scratch;
+  const fs::path config = write_config(scratch.path(), "config.json", ballistic_config(200, 12));
+  const fs::path reference = reference_run(scratch.path(), config);
+  for (const int number : {SIGTERM, SIGINT}) {
+    const fs::path out = scratch / ("stopped-" + std::to_string(number));
+    Process process({"--config", config.string(), "--out", out.string(), "--quiet"},
+                    scratch / "logs");
+    // Two frames (the bed and step 1) on disk: the run is in the middle of its steps.
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (!process.finished() && std::chrono::steady_clock::now() < deadline &&
+           (!fs::exists(out / "run.json") || !crash_consistency_problem(out).empty() ||
+            io::read_run(out).frames.size() < 2)) {
+      std::this_thread::sleep_for(1ms);
+    }
+    ASSERT_FALSE(process.finished()) << "the run ended before the signal";
+    process.signal(number);
+    const Outcome outcome = process.wait(60s);
+    ASSERT_TRUE(outcome.exited) << outcome.describe();
+    EXPECT_EQ(outcome.exit_code, 1) << outcome.describe();
+    const io::RunManifest manifest = io::read_run(out);
+    EXPECT_EQ(manifest.status, io::RunStatus::failed);
+    EXPECT_NE(manifest.message.find("interrupted"), std::string::npos) << manifest.message;
+    EXPECT_EQ(crash_consistency_problem(out), "");
+    EXPECT_LT(manifest.frames.size(), io::read_run(reference).frames.size());
+    const Outcome resumed = run_simulate(resume_args(config, out, 1), scratch / "logs");
+    ASSERT_TRUE(resumed.exited && resumed.exit_code == 0) << resumed.describe();
+    EXPECT_EQ(run_integrity_problem(out), "") << out;
+    EXPECT_EQ(run_difference(reference, out), "") << out;
+  }
+}
+
 // Kills aimed at frame writes: the directory is watched and the process killed as soon
 // as a temporary frame file appears.
 TEST(KillResume, KillsDuringFrameWritesEndBitIdentical) {

@@ -8,6 +8,7 @@
 #include "fixtures.hpp"
 #include "gcm/solver/compaction.hpp"
 #include "gcm/solver/contact_law.hpp"
+#include "gcm/solver/stop_request.hpp"
 
 namespace gcm::solver {
 namespace {
@@ -181,6 +182,19 @@ TEST(Equilibrium, JammedBedLeavesTheHarmonicRelaxationForNewton) {
   EXPECT_FALSE(summary.floor_criterion);
   EXPECT_GT(summary.iterations, 0);
   EXPECT_LE(summary.residual, 1e-9);
+}
+
+// A stop request ends a solve that has not converged as interrupted, without bisection;
+// once withdrawn, the same step converges.
+TEST(Equilibrium, StopRequestInterruptsWithoutBisection) {
+  request_stop();
+  const StepReport stopped = one_step_from_unloaded_bed(0.75, 50000);
+  clear_stop_request();
+  EXPECT_EQ(stopped.equilibrium.termination, Termination::interrupted);
+  EXPECT_FALSE(stopped.equilibrium.converged());
+  EXPECT_EQ(stopped.substeps, 1);
+  EXPECT_EQ(stopped.equilibrium.relaxation_iterations, 0);
+  EXPECT_TRUE(one_step_from_unloaded_bed(0.75, 50000).equilibrium.converged());
 }
 
 // Reductions are chunked in a fixed order: 1 and 2 threads give the same bits.

@@ -21,7 +21,8 @@ enum class Termination {
   no_nonlocal_equilibrium,  ///< the nonlocal fixed point has no solution at some iterate
   non_finite,               ///< NaN or Inf in positions or forces
   trust_region_collapsed,   ///< the trust radius fell below 1e-12 R: no descent possible
-  stalled,  ///< FIRE budget spent, then 20 Newton steps without a 10 % lower residual
+  stalled,      ///< FIRE budget spent, then 20 Newton steps without a 10 % lower residual
+  interrupted,  ///< stop_requested() (stop_request.hpp) before the criterion was met
 };
 std::string to_string(Termination termination);
 
