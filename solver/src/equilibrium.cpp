@@ -383,13 +383,11 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         mass = mass.cwiseMax(local_stiffness(state.mechanics));
         if (!std::isfinite(state.mechanics.max_net_force())) return false;
         lowest_energy = std::min(lowest_energy, state.mechanics.energy);
-        if (budget == 0) {
-          // Another window while the last one removed overlaps.
-          if (lowest_energy < kSurrogateProgress * lowest_before_window) {
-            budget = kSurrogateWindow;
-            first_window = false;
-            lowest_before_window = lowest_energy;
-          }
+        // Another window while the last one removed overlaps.
+        if (budget == 0 && lowest_energy < kSurrogateProgress * lowest_before_window) {
+          budget = kSurrogateWindow;
+          first_window = false;
+          lowest_before_window = lowest_energy;
         }
         if (summary.relaxation_iterations % kCheckEvery == 0) {
           evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, law_mechanics);

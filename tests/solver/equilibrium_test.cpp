@@ -139,8 +139,8 @@ TEST(Equilibrium, StalledNewtonWithoutFireBudgetGivesUpEarly) {
 }
 
 // One step of the loose bed (rho about 0.40) from its unloaded first frame to rho, with
-// a FIRE budget of `budget` iterations.
-StepReport one_step_from_unloaded_bed(double rho, int budget) {
+// a FIRE budget of `budget` iterations and up to `max_bisections` bisections.
+StepReport one_step_from_unloaded_bed(double rho, int budget, int max_bisections = 0) {
   const double die_radius = 4.2 * kRadius;
   const Packing bed = test::loose_lattice(6, die_radius, 2.15, 0.06, 0.35, 7);
   const Die die = test::die_around(bed, die_radius);
@@ -150,7 +150,7 @@ StepReport one_step_from_unloaded_bed(double rho, int budget) {
   CompactionOptions compaction;
   compaction.steps = 1;
   compaction.final_relative_density = rho;
-  compaction.max_bisections = 0;
+  compaction.max_bisections = max_bisections;
   const std::vector<double> heights = punch_schedule(bed, die, compaction);
   const Frame frame = initial_frame(bed, die, *law, options);
   Frame next;
@@ -173,8 +173,8 @@ TEST(Equilibrium, HarmonicRelaxationEarnsWindowsWhileItRemovesOverlaps) {
   EXPECT_GT(summary.relaxation_iterations, budget);
 }
 
-// Past jamming the surrogate keeps a positive energy: it stops earning windows within a
-// few of them and Newton finishes on the law's relative criterion.
+// Past jamming the surrogate keeps a positive energy: it stops earning windows (else the
+// solve would not end) and Newton finishes on the law's relative criterion.
 TEST(Equilibrium, JammedBedLeavesTheHarmonicRelaxationForNewton) {
   const StepReport report = one_step_from_unloaded_bed(0.75, 50000);
   const EquilibriumSummary& summary = report.equilibrium;
@@ -184,11 +184,12 @@ TEST(Equilibrium, JammedBedLeavesTheHarmonicRelaxationForNewton) {
   EXPECT_LE(summary.residual, 1e-9);
 }
 
-// A stop request ends a solve that has not converged as interrupted, without bisection;
-// once withdrawn, the same step converges.
+// A stop request ends a solve that has not converged as interrupted, without bisection
+// (3 allowed: a bisected step would report 8 substeps); once withdrawn, the same step
+// converges.
 TEST(Equilibrium, StopRequestInterruptsWithoutBisection) {
   request_stop();
-  const StepReport stopped = one_step_from_unloaded_bed(0.75, 50000);
+  const StepReport stopped = one_step_from_unloaded_bed(0.75, 50000, 3);
   clear_stop_request();
   EXPECT_EQ(stopped.equilibrium.termination, Termination::interrupted);
   EXPECT_FALSE(stopped.equilibrium.converged());
