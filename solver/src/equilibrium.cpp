@@ -40,6 +40,19 @@ constexpr int kSurrogateWindow = 5000;
 constexpr double kSurrogateProgress = 0.9;
 constexpr int kCheckEvery = 10;
 
+// FIRE on the law's energy is charged only for windows of kSurrogateWindow iterations
+// that made no progress: a window that lowered the lowest energy by kCreepProgress
+// (relative), or halved the lowest max |net force|, gives its iterations back to the
+// budget. At the jamming point the packing is marginal and creeps through
+// rearrangements: at the first jammed step of a 10,000-sphere bed (rho 0.615 -> 0.618)
+// Hertz FIRE lowered the energy by 0.07-13 % per window for 410,000 iterations (the
+// contacts going from 30,800 to 29,900 and back to 30,040) before it found the jammed
+// minimum, from where Newton converged in 4 steps; with a fixed budget of 50,000 the
+// step stalled, was bisected into steps that met the same marginal state, and had not
+// converged after an hour.
+constexpr double kCreepProgress = 1e-4;
+constexpr double kCreepForceProgress = 0.5;
+
 // During FIRE under the nonlocal law gNL is solved to kFixedPointForcing x the last
 // relative residual (max |net force| / mean P), and never looser than
 // kFixedPointLoosest: a relative gNL error tau moves a contact force by about
@@ -334,6 +347,9 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     int budget = surrogate ? std::min(kSurrogateWindow, relaxation_budget) : relaxation_budget;
     bool first_window = true;
     double lowest_energy = INFINITY, lowest_before_window = state.mechanics.energy;
+    // The law's windows: progress in energy or in max |net force| refunds the window.
+    double lowest_force = summary.max_net_force, lowest_force_before_window = lowest_force;
+    int window_iterations = 0;
     const int particles = state.network.particle_count();
     Eigen::VectorXd mass = local_stiffness(state.mechanics);
     // Time steps in units of the local period (masses = local stiffness). With these
@@ -418,6 +434,18 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       if (relaxed()) {
         if (!evaluate_law(0.0)) return false;
         if (relaxed()) break;
+      }
+      lowest_energy = std::min(lowest_energy, state.mechanics.energy);
+      lowest_force = std::min(lowest_force, summary.max_net_force);
+      if (++window_iterations == kSurrogateWindow) {
+        if (lowest_energy < (1.0 - kCreepProgress) * lowest_before_window ||
+            lowest_force < kCreepForceProgress * lowest_force_before_window) {
+          relaxation_budget += kSurrogateWindow;
+          budget += kSurrogateWindow;
+        }
+        window_iterations = 0;
+        lowest_before_window = lowest_energy;
+        lowest_force_before_window = lowest_force;
       }
     }
     // After the surrogate the caller refreshes gNL and evaluates the model itself.

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
+
 #include "fixtures.hpp"
 #include "gcm/solver/compaction.hpp"
 #include "gcm/solver/contact_law.hpp"
+#include "gcm/solver/deposition.hpp"
 #include "gcm/solver/stop_request.hpp"
 
 namespace gcm::solver {
@@ -225,6 +228,45 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
   omp_set_num_threads(omp_get_num_procs());
   EXPECT_TRUE(results[0] == results[1])
       << "max difference " << (results[0] - results[1]).cwiseAbs().maxCoeff();
+}
+
+// At the jamming point a packing is marginal: Hertz FIRE creeps through rearrangements
+// for far longer than a fixed budget. 800 deposited spheres, 10 steps to rho 0.72: step 6
+// (rho 0.557 -> 0.583) leaves the harmonic surrogate jammed, and Hertz FIRE then needs
+// about 130,000 iterations to find its way to an unjammed state (the floor criterion).
+// With a budget of 12,000 the solve used to stall there; the windows that make progress
+// are given back, so it converges in one piece, past the budget, without bisection.
+TEST(Equilibrium, CreepingRelaxationAtJammingIsNotCutOffByTheBudget) {
+  Packing bed;
+  bed.radii = Eigen::VectorXd::Constant(800, kRadius);
+  bed.material.assign(800, 0);
+  bed.materials = {Material{.young_modulus = 7e9, .poisson_ratio = 0.35}};
+  const double die_radius = 0.5 * 0.004 * std::cbrt(0.4);
+  ASSERT_TRUE(deposit_ballistic(bed.radii, DepositionOptions{.die_radius = die_radius, .seed = 1},
+                                bed.positions)
+                  .ok());
+  const Die die = test::die_around(bed, die_radius);
+  const auto law = make_contact_law("hertz");
+  EquilibriumOptions options;
+  options.relaxation_iterations = 12000;
+  CompactionOptions compaction;
+  compaction.steps = 10;
+  compaction.final_relative_density = 0.72;
+  compaction.max_bisections = 0;
+  const std::vector<double> heights = punch_schedule(bed, die, compaction);
+  Frame frame = initial_frame(bed, die, *law, options);
+  StepReport report;
+  for (int step = 1; step <= 6; ++step) {
+    Frame next;
+    ASSERT_TRUE(compaction_step(frame, bed.materials, heights[step], *law, compaction, options,
+                                next, report))
+        << "step " << step << ": " << report.equilibrium.message;
+    frame = std::move(next);
+  }
+  const EquilibriumSummary& summary = report.equilibrium;
+  EXPECT_LE(summary.max_net_force, summary.force_threshold);
+  EXPECT_GT(summary.relaxation_iterations, 5 * options.relaxation_iterations);
+  EXPECT_EQ(report.substeps, 1);
 }
 
 }  // namespace

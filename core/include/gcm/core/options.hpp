@@ -53,10 +53,12 @@ struct EquilibriumOptions {
   double neighbour_skin = 0.3;
   /// When Newton stalls (contacts opening and closing within a step, as in the
   /// rearrangements near jamming), up to this many FIRE relaxation iterations (damped
-  /// dynamics, Bitzek et al. 2006) are run before Newton resumes. The harmonic
-  /// relaxation of an unloaded packing draws its first 5,000 iterations from this
-  /// budget; the windows it earns by its progress are extra (see
-  /// solve_equilibrium). [0, 1e7]
+  /// dynamics, Bitzek et al. 2006) are run before Newton resumes. Relaxation on the
+  /// law's energy is charged only for windows of 5,000 iterations that made no
+  /// progress (energy down by 0.01 % or max |net force| halved), so a packing creeping
+  /// through rearrangements at jamming is not cut off. The harmonic relaxation of an
+  /// unloaded packing draws its first 5,000 iterations from this budget; the windows
+  /// it earns by its progress are extra (see solve_equilibrium). [0, 1e7]
   int relaxation_iterations = 50000;
   /// FIRE hands back to Newton when max |net force| <= this x mean contact force. (0, 1)
   double relaxation_target = 1e-4;
