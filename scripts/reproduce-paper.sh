@@ -9,12 +9,16 @@
 #   scripts/reproduce-paper.sh [--runs DIR] [--threads N] [--build DIR] [--out DIR]
 #                              [--no-simulate] [--no-plots]
 #
-# COST: TODAY THE RUNS DO NOT FINISH. Measured on the 2-core development machine: steps
-# 1-39 of the Hertz nu = 0.35 run took 18 minutes, steps 32-39 1-4 minutes each, and step
-# 40 (rho 0.622, where the bed jams) did not finish in hours: the relaxation slows down
-# critically at jamming (bench/RESULTS.md); the nonlocal runs cost more (in the 800-sphere reference runs,
-# reports/reference/README.md, 12 to 29 times the CPU time of the Hertz ones). Start it in
-# the background (nohup, tmux) and expect the four runs to take a long time.
+# COST: HOURS PER RUN, NOT MEASURED WHOLE. Measured on the 2-core development machine:
+# steps 1-39 of the Hertz nu = 0.35 run took 18 minutes and step 40 (rho 0.622, where the
+# bed unjams on the harmonic surrogate) 13 minutes; the steps after it, where the bed
+# jams, creep through rearrangements for hundreds of thousands of relaxation iterations
+# (bench/RESULTS.md, round 7). The same schedule at 10,000 spheres runs to rho = 1 in 43
+# minutes on one core, two thirds of it at the jamming point; scaled by the cost per
+# iteration, a 40,000-sphere Hertz run takes about 3 hours. The nonlocal runs cost more
+# (in the 800-sphere reference runs, reports/reference/README.md, 12 to 29 times the CPU
+# time of the Hertz ones). Start it in the background (nohup, tmux) and expect the four
+# runs to take a long time.
 #
 # Resumable: the runs are RUNS/hertz-nu035, RUNS/hertz-nu045, RUNS/nonlocal-nu035 and
 # RUNS/nonlocal-nu045, simulated one after the other; when a run directory exists,
