@@ -23,7 +23,7 @@ constexpr int kStallSteps = 5;
 // before the solve gives up (Termination::stalled).
 constexpr int kNoProgressSteps = 20;
 
-// The harmonic relaxation of a packing below jamming runs in windows of kSurrogateWindow
+// The harmonic relaxation of a packing below jamming runs in windows of kRelaxationWindow
 // FIRE iterations, the law's criterion checked every kCheckEvery, and earns another
 // window while the last one brought its lowest energy below kSurrogateProgress x the
 // lowest before. A packing that can still rearrange sheds its overlaps geometrically
@@ -36,20 +36,20 @@ constexpr int kNoProgressSteps = 20;
 // off with 30,490 contacts: jammed. Whether the contacts outnumber the degrees of
 // freedom does not tell the two apart early: the 40,000-sphere bed at rho 0.622 had
 // 118,691 contacts for 118,467 after one window, and its energy still fell 15-fold.
-constexpr int kSurrogateWindow = 5000;
+constexpr int kRelaxationWindow = 5000;
 constexpr double kSurrogateProgress = 0.9;
 constexpr int kCheckEvery = 10;
 
-// FIRE on the law's energy is charged only for windows of kSurrogateWindow iterations
+// FIRE on the law's energy is charged only for windows of kRelaxationWindow iterations
 // that made no progress: a window that lowered the lowest energy by kCreepProgress
 // (relative), or halved the lowest max |net force|, gives its iterations back to the
 // budget. At the jamming point the packing is marginal and creeps through
 // rearrangements: at the first jammed step of a 10,000-sphere bed (rho 0.615 -> 0.618)
-// Hertz FIRE lowered the energy by 0.07-13 % per window for 410,000 iterations (the
-// contacts going from 30,800 to 29,900 and back to 30,040) before it found the jammed
-// minimum, from where Newton converged in 4 steps; with a fixed budget of 50,000 the
-// step stalled, was bisected into steps that met the same marginal state, and had not
-// converged after an hour.
+// Hertz FIRE lowered the energy by 0.07-13 % per window for 300,000-410,000 iterations
+// (332,696 in the run; the contacts going from 30,800 to 29,900 and back to 30,040)
+// before it found the jammed minimum, from where Newton converged in a few steps; with
+// a fixed budget of 50,000 the step stalled, was bisected into steps that met the same
+// marginal state, and had not converged after an hour.
 constexpr double kCreepProgress = 1e-4;
 constexpr double kCreepForceProgress = 0.5;
 
@@ -344,7 +344,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     const bool surrogate = potential == Potential::harmonic;
     // The surrogate's first window draws on the FIRE budget; the windows it earns by its
     // progress do not.
-    int budget = surrogate ? std::min(kSurrogateWindow, relaxation_budget) : relaxation_budget;
+    int budget = surrogate ? std::min(kRelaxationWindow, relaxation_budget) : relaxation_budget;
     bool first_window = true;
     double lowest_energy = INFINITY, lowest_before_window = state.mechanics.energy;
     // The law's windows: progress in energy or in max |net force| refunds the window.
@@ -401,7 +401,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         lowest_energy = std::min(lowest_energy, state.mechanics.energy);
         // Another window while the last one removed overlaps.
         if (budget == 0 && lowest_energy < kSurrogateProgress * lowest_before_window) {
-          budget = kSurrogateWindow;
+          budget = kRelaxationWindow;
           first_window = false;
           lowest_before_window = lowest_energy;
         }
@@ -437,11 +437,11 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       }
       lowest_energy = std::min(lowest_energy, state.mechanics.energy);
       lowest_force = std::min(lowest_force, summary.max_net_force);
-      if (++window_iterations == kSurrogateWindow) {
+      if (++window_iterations == kRelaxationWindow) {
         if (lowest_energy < (1.0 - kCreepProgress) * lowest_before_window ||
             lowest_force < kCreepForceProgress * lowest_force_before_window) {
-          relaxation_budget += kSurrogateWindow;
-          budget += kSurrogateWindow;
+          relaxation_budget += kRelaxationWindow;
+          budget += kRelaxationWindow;
         }
         window_iterations = 0;
         lowest_before_window = lowest_energy;
