@@ -107,15 +107,24 @@ void ContactNetwork::set_topology() {
     incidence[fill[first[c]]++] = c;
     if (!is_wall(second[c])) incidence[fill[second[c]]++] = c;
   }
+  incidence_sign.resize(incidence.size());
+  incidence_partner.resize(incidence.size());
   for (int p = 0; p < count; ++p) {
     std::sort(incidence.begin() + incidence_offset[p], incidence.begin() + incidence_offset[p + 1]);
+    for (int k = incidence_offset[p]; k < incidence_offset[p + 1]; ++k) {
+      incidence_sign[k] = first[incidence[k]] == p ? 1.0 : -1.0;
+      incidence_partner[k] = other(incidence[k], p);
+    }
   }
 }
 
 bool ContactNetwork::needs_rebuild(const Eigen::Matrix3Xd& positions, const Die& die) const {
   if (built_positions_.cols() != positions.cols() || die.radius != built_die_.radius) return true;
-  const double moved =
-      positions.cols() == 0 ? 0.0 : (positions - built_positions_).colwise().norm().maxCoeff();
+  // Called at every FIRE iteration: a loop, not a temporary of 3N doubles.
+  double moved = 0.0;
+  for (Eigen::Index p = 0; p < positions.cols(); ++p) {
+    moved = std::max(moved, (positions.col(p) - built_positions_.col(p)).norm());
+  }
   const double punch_moved = std::max(std::abs(die.z_lower - built_die_.z_lower),
                                       std::abs(die.z_upper - built_die_.z_upper));
   return 2.0 * moved > skin_ || moved + punch_moved > skin_;

@@ -186,9 +186,10 @@ bool cap_moves(Eigen::VectorXd& step, double cap) {
   return capped;
 }
 
-// Mechanics::particle_stiffness, three entries per particle, floored at 1e-3 of the
-// mean over loaded particles: the masses of the relaxation. O(N).
-Eigen::VectorXd local_stiffness(const Mechanics& mechanics) {
+// Mechanics::particle_stiffness floored at 1e-3 of the mean over loaded particles: the
+// masses of the relaxation, three entries per particle. `raise` keeps the larger of the
+// old and the new mass (FIRE calls it at every iteration, so it works in place). O(N).
+void local_stiffness(const Mechanics& mechanics, Eigen::VectorXd& mass, bool raise = false) {
   const Eigen::VectorXd& k = mechanics.particle_stiffness;
   double sum = 0.0;
   int loaded = 0;
@@ -199,11 +200,13 @@ Eigen::VectorXd local_stiffness(const Mechanics& mechanics) {
     }
   }
   const double floor = loaded > 0 ? 1e-3 * sum / loaded : 1.0;
-  Eigen::VectorXd stiffness(3 * k.size());
+  if (!raise) mass.resize(3 * k.size());
   for (Eigen::Index p = 0; p < k.size(); ++p) {
-    stiffness.segment<3>(3 * p).setConstant(std::max(k[p], floor));
+    const double stiffness = std::max(k[p], floor);
+    for (Eigen::Index a = 3 * p; a < 3 * p + 3; ++a) {
+      mass[a] = raise ? std::max(mass[a], stiffness) : stiffness;
+    }
   }
-  return stiffness;
 }
 
 // Brings the network to the state's positions, rebuilding (and carrying gNL) when needed.
@@ -351,7 +354,8 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     double lowest_force = summary.max_net_force, lowest_force_before_window = lowest_force;
     int window_iterations = 0;
     const int particles = state.network.particle_count();
-    Eigen::VectorXd mass = local_stiffness(state.mechanics);
+    Eigen::VectorXd mass;
+    local_stiffness(state.mechanics, mass);
     // Time steps in units of the local period (masses = local stiffness). With these
     // masses the largest eigenvalue of M^-1 H is about 2 (Gershgorin), so velocity
     // Verlet is stable below dt = 2 / sqrt(2) = 1.41; 1.0 keeps a margin. Measured on
@@ -367,7 +371,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       --budget;
       if (!surrogate || first_window) --relaxation_budget;
       ++summary.relaxation_iterations;
-      const Eigen::VectorXd force = flat(state.mechanics.net_force);
+      const Eigen::Map<const Eigen::VectorXd> force = flat(state.mechanics.net_force);
       const double power = detail::dot(force, velocity);
       if (power >= 0.0) {
         if (++positive > kDelay) {
@@ -376,7 +380,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         }
       } else {
         positive = 0;
-        mass = local_stiffness(state.mechanics);
+        local_stiffness(state.mechanics, mass);
         dt = std::max(0.5 * dt, kMinStep);
         alpha = kAlpha;
         x() -= 0.5 * dt * velocity;
@@ -396,7 +400,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         // gNL stays frozen; the law's criterion is checked every kCheckEvery steps.
         evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics,
                            potential);
-        mass = mass.cwiseMax(local_stiffness(state.mechanics));
+        local_stiffness(state.mechanics, mass, /*raise=*/true);
         if (!std::isfinite(state.mechanics.max_net_force())) return false;
         lowest_energy = std::min(lowest_energy, state.mechanics.energy);
         // Another window while the last one removed overlaps.
@@ -430,7 +434,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       if (!evaluate_law(std::min(kFixedPointForcing * summary.residual, kFixedPointLoosest))) {
         return false;
       }
-      mass = mass.cwiseMax(local_stiffness(state.mechanics));
+      local_stiffness(state.mechanics, mass, /*raise=*/true);
       if (relaxed()) {
         if (!evaluate_law(0.0)) return false;
         if (relaxed()) break;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "gcm/solver/hertz.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
@@ -42,34 +41,36 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     ChunkSums sums;
     const int end = std::min(contacts, (chunk + 1) * detail::kChunk);
     for (int c = chunk * detail::kChunk; c < end; ++c) {
+      // Branch-free: about half the candidates are open, in no pattern a predictor can
+      // learn; an open contact adds exact zeros, so the sums are the same bits.
       const double delta = network.gap[c] + nonlocal[c];
-      double force = 0.0, slope = 0.0, energy = 0.0;
-      if (delta > 0.0) {
-        if (potential == Potential::hertz) {
-          force = hertz_force(network.hertz[c], delta);
-          slope = hertz_force_derivative(network.hertz[c], delta);
-          energy = 0.4 * force * delta;
-        } else {
-          slope = harmonic_stiffness(network.hertz[c], network.reduced_radius[c]);
-          force = slope * delta;
-          energy = 0.5 * force * delta;
-        }
-        sums.energy += energy;
-        sums.total += force;
-        ++sums.active;
-        switch (network.second[c]) {
-          case kLowerPunch:
-            sums.lower += force;
-            break;
-          case kUpperPunch:
-            sums.upper += force;
-            break;
-          case kDieWall:
-            sums.wall += force;
-            break;
-          default:
-            break;
-        }
+      const double overlap = delta > 0.0 ? delta : 0.0;
+      double force, slope, energy;
+      if (potential == Potential::hertz) {
+        force = network.hertz[c] * overlap * std::sqrt(overlap);
+        slope = 1.5 * network.hertz[c] * std::sqrt(overlap);
+        energy = 0.4 * force * overlap;
+      } else {
+        slope =
+            overlap > 0.0 ? harmonic_stiffness(network.hertz[c], network.reduced_radius[c]) : 0.0;
+        force = slope * overlap;
+        energy = 0.5 * force * overlap;
+      }
+      sums.energy += energy;
+      sums.total += force;
+      sums.active += delta > 0.0 ? 1 : 0;
+      switch (network.second[c]) {
+        case kLowerPunch:
+          sums.lower += force;
+          break;
+        case kUpperPunch:
+          sums.upper += force;
+          break;
+        case kDieWall:
+          sums.wall += force;
+          break;
+        default:
+          break;
       }
       mechanics.force[c] = force;
       mechanics.slope[c] = slope;
@@ -111,8 +112,13 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
       const double p = mechanics.force[c];
       const double slope = mechanics.slope[c];
       const Eigen::Vector3d& n = network.normal[c];
-      const Eigen::Matrix3d nn = n * n.transpose();
       Eigen::Matrix3d& block = mechanics.block[c];
+      // Exact zeros for open candidates: apply_hessian adds them without a branch.
+      if (slope == 0.0) {
+        block.setZero();
+        continue;
+      }
+      const Eigen::Matrix3d nn = n * n.transpose();
       switch (network.second[c]) {
         case kLowerPunch:
         case kUpperPunch:
@@ -142,11 +148,11 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
   for (int p = 0; p < particles; ++p) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double stiffness_sum = 0.0;
-    for (int c : network.contacts_of(p)) {
-      if (mechanics.force[c] != 0.0) {
-        sum -= mechanics.force[c] * network.direction(c, p);
-        stiffness_sum += mechanics.slope[c];
-      }
+    // Branch-free like the pass above: open candidates add exact zeros.
+    for (int k = network.incidence_offset[p]; k < network.incidence_offset[p + 1]; ++k) {
+      const int c = network.incidence[k];
+      sum += (network.incidence_sign[k] * mechanics.force[c]) * network.normal[c];
+      stiffness_sum += mechanics.slope[c];
     }
     mechanics.net_force.col(p) = sum;
     mechanics.particle_stiffness[p] = stiffness_sum;
@@ -161,9 +167,11 @@ void apply_hessian(const ContactNetwork& network, const Mechanics& mechanics,
   for (int p = 0; p < particles; ++p) {
     const Eigen::Vector3d vp = v.segment<3>(3 * p);
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int c : network.contacts_of(p)) {
-      if (mechanics.slope[c] == 0.0) continue;  // inactive candidate
-      const int q = network.other(c, p);
+    // Open candidates have zero blocks (evaluate_mechanics): no branch on them, which
+    // about half the entries would mispredict.
+    for (int k = network.incidence_offset[p]; k < network.incidence_offset[p + 1]; ++k) {
+      const int c = network.incidence[k];
+      const int q = network.incidence_partner[k];
       if (is_wall(q)) {
         sum += mechanics.block[c] * vp;
       } else {

@@ -35,7 +35,8 @@ double deterministic_sum(int count, Term&& term) {
   return total;
 }
 
-inline double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+inline double dot(const Eigen::Ref<const Eigen::VectorXd>& a,
+                  const Eigen::Ref<const Eigen::VectorXd>& b) {
   return deterministic_sum(static_cast<int>(a.size()), [&](int k) { return a[k] * b[k]; });
 }
 

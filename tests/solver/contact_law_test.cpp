@@ -278,6 +278,47 @@ TEST_P(LawContract, ParticleStiffnessIsTheTraceOfTheConvexDiagonalBlock) {
   EXPECT_GE(loaded, 4) << "the cluster's particles must carry load";
 }
 
+// The matrix-free products the solver uses (apply_hessian for CG, the diagonal blocks
+// for its preconditioner, the incidence signs and partners of the force gather) agree
+// with the assembled stiffness and with direction()/other(), open candidates included:
+// their zero blocks are summed without a branch. Tolerance 1e-12 of the largest term:
+// the products differ from the assembled matrix only in summation order.
+TEST_P(LawContract, HessianProductMatchesTheAssembledStiffness) {
+  const auto law = GetParam().make(NonlocalOptions{});
+  const SmallCluster cluster = small_cluster();
+  EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
+  ASSERT_TRUE(evaluate_state(state, *law).converged);
+  const ContactNetwork& network = state.network;
+  int open = 0;
+  for (int c = 0; c < network.size(); ++c) open += state.mechanics.force[c] == 0.0 ? 1 : 0;
+  ASSERT_GE(open, 1) << "the cluster must have open candidates";
+  for (int p = 0; p < network.particle_count(); ++p) {
+    for (int k = network.incidence_offset[p]; k < network.incidence_offset[p + 1]; ++k) {
+      const int c = network.incidence[k];
+      EXPECT_EQ(network.incidence_partner[k], network.other(c, p));
+      EXPECT_EQ(network.direction(c, p), (-network.incidence_sign[k] * network.normal[c]).eval());
+    }
+  }
+  const int n = 3 * network.particle_count();
+  const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).array().sin();
+  for (Stiffness model : {Stiffness::exact, Stiffness::convex, Stiffness::backbone}) {
+    Mechanics mechanics;
+    evaluate_mechanics(network, state.nonlocal, model, mechanics);
+    const Eigen::MatrixXd hessian = -Eigen::MatrixXd(stiffness_matrix(network, mechanics));
+    const double scale = hessian.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 0.0);
+    Eigen::VectorXd product;
+    apply_hessian(network, mechanics, v, product);
+    EXPECT_LT((product - hessian * v).cwiseAbs().maxCoeff(), 1e-12 * scale * v.cwiseAbs().sum());
+    const std::vector<Eigen::Matrix3d> diagonal = hessian_diagonal_blocks(network, mechanics);
+    for (int p = 0; p < network.particle_count(); ++p) {
+      EXPECT_LT((diagonal[p] - hessian.block<3, 3>(3 * p, 3 * p)).cwiseAbs().maxCoeff(),
+                1e-12 * scale)
+          << "particle " << p;
+    }
+  }
+}
+
 // Spheres apart from each other and from every wall carry no force.
 TEST_P(LawContract, NoForceWithoutOverlap) {
   const auto law = GetParam().make(NonlocalOptions{});

@@ -70,6 +70,13 @@ class ContactNetwork {
   // Incidence: contacts of particle p are incidence[incidence_offset[p] .. [p+1]).
   std::vector<int> incidence_offset;
   std::vector<int> incidence;
+  /// Per incidence entry: +1 where p is the contact's `first`, -1 where it is `second`,
+  /// so the force of contact c on p is sign x P_c x normal_c. Read in step with
+  /// `incidence`, it spares the force gathers a branch on first[c] per entry.
+  std::vector<double> incidence_sign;
+  /// Per incidence entry: the contact's other end seen from p (other(c, p)), read in
+  /// step with `incidence` by the Hessian product.
+  std::vector<int> incidence_partner;
 
  private:
   double reach_;
