@@ -1,4 +1,4 @@
-// gcm-simulate --config FILE --out DIR [--resume] [--threads N] [--quiet]
+// gcm-simulate --config FILE --out DIR [--resume] [--threads N] [--quiet] [--heartbeat S]
 #include <fmt/format.h>
 
 #include <csignal>
@@ -19,6 +19,7 @@ namespace {
 
 constexpr std::string_view kUsage =
     R"(usage: gcm-simulate --config FILE --out DIR [--resume] [--threads N] [--quiet]
+                    [--heartbeat SECONDS]
 
 Compacts a bed of elastic spheres in a rigid die through a series of static
 equilibria and writes one frame per load step to DIR (run.json, frames/*.h5).
@@ -28,6 +29,9 @@ equilibria and writes one frame per load step to DIR (run.json, frames/*.h5).
   --resume       continue the run in DIR from its last complete frame
   --threads N    worker threads (default: the config's solver.threads, 0 = all cores)
   --quiet        no progress output
+  --heartbeat S  when stderr is not a terminal, a line every S seconds (default 60,
+                 0 = at every solver report) while a step is in progress; on a
+                 terminal the bar follows the step twice a second
   --help         this text
   --version      version and build
 
@@ -41,6 +45,20 @@ why) or an I/O error, 2 bad input (config, packing file, command line).
 struct UsageError : gcm::InputError {
   using gcm::InputError::InputError;
 };
+
+double parse_heartbeat(std::string_view text) {
+  std::size_t used = 0;
+  double value = -1.0;
+  try {
+    value = std::stod(std::string(text), &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(value >= 0.0 && value <= 86400.0)) {
+    throw UsageError(fmt::format("--heartbeat: expected seconds from 0 to 86400, got '{}'", text));
+  }
+  return value;
+}
 
 int parse_threads(std::string_view text) {
   std::size_t used = 0;
@@ -94,6 +112,7 @@ int main(int argc, char** argv) {
   gcm::apps::SimulationRequest request;
   std::string config_file;
   bool quiet = false;
+  double heartbeat = 60.0;
   try {
     for (int k = 1; k < argc; ++k) {
       const std::string_view arg = argv[k];
@@ -118,6 +137,8 @@ int main(int argc, char** argv) {
         request.resume = true;
       } else if (arg == "--quiet") {
         quiet = true;
+      } else if (arg == "--heartbeat") {
+        heartbeat = parse_heartbeat(value());
       } else {
         throw UsageError(fmt::format("unknown argument '{}'", arg));
       }
@@ -131,7 +152,7 @@ int main(int argc, char** argv) {
           fmt::format("--out {}: exists and is not a directory", request.out.string()));
     }
     request.config = gcm::io::read_config(config_file);
-    gcm::apps::Progress progress(quiet);
+    gcm::apps::Progress progress(quiet, heartbeat);
     return gcm::apps::run_simulation(request, progress);
   } catch (const UsageError& error) {
     fmt::print(stderr, "gcm-simulate: {} (see gcm-simulate --help)\n", one_line(error.what()));

@@ -17,10 +17,12 @@ std::string clock_time(double seconds) {
 
 }  // namespace
 
-Progress::Progress(bool quiet)
+Progress::Progress(bool quiet, double heartbeat)
     : quiet_(quiet),
       terminal_(isatty(STDERR_FILENO) == 1),
-      start_(std::chrono::steady_clock::now()) {}
+      heartbeat_(heartbeat),
+      start_(Clock::now()),
+      last_report_(start_) {}
 
 void Progress::message(const std::string& text) {
   if (quiet_) return;
@@ -32,10 +34,11 @@ void Progress::message(const std::string& text) {
 void Progress::step(const StepProgress& progress) {
   if (quiet_) return;
   if (first_step_ < 0) first_step_ = progress.step - 1;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  last_report_ = Clock::now();
+  const double elapsed = std::chrono::duration<double>(last_report_ - start_).count();
   const int done = progress.step - first_step_;
-  const double left = done > 0 ? elapsed / done * (progress.steps - progress.step) : 0.0;
+  seconds_per_step_ = done > 0 ? elapsed / done : 0.0;
+  const double left = seconds_per_step_ * (progress.steps - progress.step);
   // A packing that carries (almost) no load converges through the absolute force floor:
   // its relative residual (forces over a vanishing mean force) may be large, so say so.
   const std::string residual =
@@ -49,8 +52,33 @@ void Progress::step(const StepProgress& progress) {
                progress.step_seconds, clock_time(elapsed), clock_time(left));
     return;
   }
+  draw_bar(progress, progress.step, elapsed, left);
+}
+
+void Progress::working(const StepProgress& progress) {
+  if (quiet_) return;
+  const Clock::time_point now = Clock::now();
+  const double since = std::chrono::duration<double>(now - last_report_).count();
+  if (since < (terminal_ ? 0.5 : heartbeat_)) return;
+  last_report_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  // Time left at the mean of the steps done so far, this one included.
+  const double left = seconds_per_step_ * (progress.steps - progress.step + 1);
+  if (!terminal_) {
+    fmt::print(stderr,
+               "step {}/{} in progress: rho {:.4f} newton {} fire {} fixed-point {} residual "
+               "{:.2e} step {:.1f} s elapsed {}\n",
+               progress.step, progress.steps, progress.relative_density, progress.newton_iterations,
+               progress.relaxation_iterations, progress.nonlocal_iterations, progress.residual,
+               progress.step_seconds, clock_time(elapsed));
+    return;
+  }
+  draw_bar(progress, progress.step - 1, elapsed, left);
+}
+
+void Progress::draw_bar(const StepProgress& progress, int done, double elapsed, double left) {
   constexpr int kWidth = 24;
-  const int filled = progress.steps > 0 ? kWidth * progress.step / progress.steps : kWidth;
+  const int filled = progress.steps > 0 ? kWidth * done / progress.steps : kWidth;
   const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
   const std::string short_residual =
       fmt::format("{:.1e}{}", progress.residual, progress.unloaded ? " floor" : "");

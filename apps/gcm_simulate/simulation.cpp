@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <chrono>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -222,8 +223,27 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
       if (solver::stop_requested()) return interrupted(current->step);
       Frame next;
       solver::StepReport report;
-      const bool ok = solver::compaction_step(*current, materials, heights[step], *law,
-                                              config.compaction, config.solver, next, report);
+      Die target = current->die;
+      target.z_upper = heights[step];
+      const double target_density = relative_density(packing, target);
+      // Steps at jamming can take an hour: the bar (or a line per heartbeat) keeps moving.
+      const auto step_start = std::chrono::steady_clock::now();
+      const auto working = [&](const solver::EquilibriumSummary& so_far) {
+        progress.working(StepProgress{
+            .step = step,
+            .steps = steps,
+            .relative_density = target_density,
+            .newton_iterations = so_far.iterations,
+            .nonlocal_iterations = so_far.nonlocal_iterations,
+            .relaxation_iterations = so_far.relaxation_iterations,
+            .residual = so_far.residual,
+            .step_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start)
+                    .count()});
+      };
+      const bool ok =
+          solver::compaction_step(*current, materials, heights[step], *law, config.compaction,
+                                  config.solver, next, report, working);
       const solver::EquilibriumSummary& equilibrium = report.equilibrium;
       if (!ok && equilibrium.termination == solver::Termination::interrupted) {
         return interrupted(current->step);

@@ -148,7 +148,8 @@ Frame initial_frame(const Packing& packing, const Die& die, const ContactLaw& la
 
 bool compaction_step(const Frame& previous, const std::vector<Material>& materials, double z_upper,
                      const ContactLaw& law, const CompactionOptions& compaction,
-                     const EquilibriumOptions& equilibrium, Frame& next, StepReport& report) {
+                     const EquilibriumOptions& equilibrium, Frame& next, StepReport& report,
+                     const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   const Packing packing = packing_of(previous, materials);
   report = StepReport{};
@@ -160,12 +161,21 @@ bool compaction_step(const Frame& previous, const std::vector<Material>& materia
     warm_start(previous, state);
     state.unloaded = unloaded(previous, force_floor(state.network, equilibrium), equilibrium);
     EquilibriumSummary total;
+    ProgressCallback substep_progress;
+    if (progress) {
+      substep_progress = [&](const EquilibriumSummary& part) {
+        EquilibriumSummary sum = total;
+        accumulate(sum, part);
+        progress(sum);
+      };
+    }
     bool ok = true;
     for (int sub = 1; sub <= substeps && ok; ++sub) {
       const double target =
           previous.die.z_upper + (z_upper - previous.die.z_upper) * sub / substeps;
       predict(state, target);
-      const EquilibriumSummary summary = solve_equilibrium(state, law, equilibrium);
+      const EquilibriumSummary summary =
+          solve_equilibrium(state, law, equilibrium, substep_progress);
       accumulate(total, summary);
       ok = summary.converged();
     }

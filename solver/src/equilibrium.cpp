@@ -273,7 +273,8 @@ NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law) {
 }
 
 EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
-                                     const EquilibriumOptions& options) {
+                                     const EquilibriumOptions& options,
+                                     const ProgressCallback& progress) {
   const auto start = Clock::now();
   EquilibriumSummary summary;
   summary.threads_requested = options.threads;
@@ -291,6 +292,11 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     summary.seconds_nonlocal += seconds_since(t0);
     summary.nonlocal_iterations += result.iterations;
     return result;
+  };
+  auto report_progress = [&]() {
+    if (!progress) return;
+    summary.seconds = seconds_since(start);
+    progress(summary);
   };
   auto finish = [&](Termination termination, std::string message) {
     summary.termination = termination;
@@ -370,7 +376,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     while (budget > 0 && !stop_requested()) {
       --budget;
       if (!surrogate || first_window) --relaxation_budget;
-      ++summary.relaxation_iterations;
+      if (++summary.relaxation_iterations % kProgressEvery == 0) report_progress();
       const Eigen::Map<const Eigen::VectorXd> force = flat(state.mechanics.net_force);
       const double power = detail::dot(force, velocity);
       if (power >= 0.0) {
@@ -619,6 +625,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
       ++stalled;
     }
+    report_progress();
     if (stalled >= kStallSteps && relaxation_budget > 0) {
       ++summary.relaxation_phases;
       if (!relax(Potential::hertz)) {

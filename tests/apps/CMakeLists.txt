@@ -1,6 +1,6 @@
 # Tests that run the real gcm-simulate executable (spawned, with timeouts): bad input,
 # faults (kill and resume, lock, read-only and full file systems, unwritable frames),
-# determinism and the VTK output (output.vtk).
+# determinism, the VTK output (output.vtk) and the in-step progress (--heartbeat).
 # The executable's path is compiled in, and it is built before the tests.
 set(GCM_SIMULATE_TEST_LIBS gcm::io nlohmann_json::nlohmann_json fmt::fmt)
 
@@ -9,7 +9,7 @@ gcm_add_test(gcm_simulate_input_tests
   LIBS ${GCM_SIMULATE_TEST_LIBS})
 
 gcm_add_test(gcm_simulate_run_tests
-  SOURCES fault_test.cpp determinism_test.cpp vtk_output_test.cpp
+  SOURCES fault_test.cpp determinism_test.cpp vtk_output_test.cpp progress_test.cpp
   LIBS ${GCM_SIMULATE_TEST_LIBS})
 
 foreach(target gcm_simulate_input_tests gcm_simulate_run_tests)

@@ -42,9 +42,11 @@ Frame initial_frame(const Packing& packing, const Die& die, const ContactLaw& la
 /// else, so a resumed run repeats an uninterrupted one bit for bit) to the upper punch
 /// at `z_upper`. A step that does not converge is retried from `previous` with 2, 4,
 /// ... 2^max_bisections sub-steps. On success returns true and sets `next`; otherwise
-/// `report.equilibrium` says why.
+/// `report.equilibrium` says why. `progress` (optional) sees the step's summary so far
+/// during the solves (counts summed over the sub-steps of the current attempt).
 bool compaction_step(const Frame& previous, const std::vector<Material>& materials, double z_upper,
                      const ContactLaw& law, const CompactionOptions& compaction,
-                     const EquilibriumOptions& equilibrium, Frame& next, StepReport& report);
+                     const EquilibriumOptions& equilibrium, Frame& next, StepReport& report,
+                     const ProgressCallback& progress = {});
 
 }  // namespace gcm::solver

@@ -2,6 +2,7 @@
 // Static equilibrium of a packing in a die: sum of contact forces on every particle
 // = 0, with the nonlocal terms solved alongside (paper, Algorithms 1 and 2).
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,12 @@ struct EquilibriumState {
   bool unloaded = false;
 };
 
+/// Called during a solve with the summary so far (counts, residual, seconds): after
+/// every Newton step and every kProgressEvery FIRE iterations. For progress display; it
+/// must not touch the state.
+using ProgressCallback = std::function<void(const EquilibriumSummary&)>;
+inline constexpr int kProgressEvery = 1000;
+
 /// Trust-region Newton on the frozen-gNL energy with gNL refreshed after every
 /// accepted step (the paper's sequential strategy). The step solves H s = F by
 /// preconditioned conjugate gradients (block Jacobi), truncated on negative curvature,
@@ -81,7 +88,8 @@ struct EquilibriumState {
 /// `unloaded` first relaxes its overlaps on the harmonic surrogate (Potential).
 /// Cost: O(M) per CG or FIRE iteration. Deterministic for any thread count.
 EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
-                                     const EquilibriumOptions& options);
+                                     const EquilibriumOptions& options,
+                                     const ProgressCallback& progress = {});
 
 /// The absolute floor of the equilibrium criterion, N: options.absolute_force_floor x
 /// the mean Young's modulus x the squared mean radius of the network's particles.

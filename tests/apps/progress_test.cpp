@@ -1,0 +1,82 @@
+// In-step progress of the real gcm-simulate: while a step is being solved (a step at
+// jamming can take an hour on a large bed), --heartbeat S prints a line every S seconds
+// when stderr is not a terminal. The lines follow the solver (counts that only grow,
+// bounded by the step's final line) and change nothing in the results.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "run_fixtures.hpp"
+#include "simulate_process.hpp"
+
+namespace gcm::apps::testing {
+namespace {
+
+struct Counts {
+  int newton = 0;
+  int fire = 0;
+};
+
+// 300 spheres, 4 steps to rho 0.7: the last two jam, with Newton steps and FIRE windows
+// of more than kProgressEvery (1000) iterations, so the solver reports within them.
+std::string jamming_config() {
+  return ballistic_config(300, 4, 7, 1, 0.7);
+}
+
+TEST(Progress, HeartbeatLinesFollowTheStepAndChangeNothing) {
+  const ScratchDir scratch;
+  const fs::path dir = scratch.path();
+  write_bytes(dir / "config.json", jamming_config());
+  const Outcome beating = run_simulate({"--config", (dir / "config.json").string(), "--out",
+                                        (dir / "beating").string(), "--heartbeat", "0"},
+                                       dir / "logs");
+  ASSERT_TRUE(beating.exited && beating.exit_code == 0) << beating.describe();
+  const Outcome quiet = run_simulate(
+      {"--config", (dir / "config.json").string(), "--out", (dir / "quiet").string(), "--quiet"},
+      dir / "logs");
+  ASSERT_TRUE(quiet.exited && quiet.exit_code == 0) << quiet.describe();
+  EXPECT_EQ(run_difference(dir / "beating", dir / "quiet"), "");
+
+  const std::regex working(R"(^step (\d+)/4 in progress: rho [0-9.]+ newton (\d+) fire (\d+) )");
+  const std::regex done(R"(^step (\d+)/4 rho [0-9.]+ newton (\d+) fire (\d+) )");
+  std::map<int, Counts> last_working;
+  std::map<int, int> reports;
+  std::istringstream lines(beating.err);
+  std::string line;
+  int completed = 0;
+  while (std::getline(lines, line)) {
+    std::smatch match;
+    if (std::regex_search(line, match, working)) {
+      const int step = std::stoi(match[1]);
+      EXPECT_EQ(step, completed + 1) << "a report of a step not in progress: " << line;
+      const Counts now{std::stoi(match[2]), std::stoi(match[3])};
+      Counts& before = last_working[step];
+      EXPECT_GE(now.newton, before.newton) << line;
+      EXPECT_GE(now.fire, before.fire) << line;
+      before = now;
+      ++reports[step];
+    } else if (std::regex_search(line, match, done)) {
+      const int step = std::stoi(match[1]);
+      EXPECT_EQ(step, completed + 1) << line;
+      completed = step;
+      EXPECT_LE(last_working[step].newton, std::stoi(match[2])) << line;
+      EXPECT_LE(last_working[step].fire, std::stoi(match[3])) << line;
+    }
+  }
+  EXPECT_EQ(completed, 4) << beating.err;
+  EXPECT_GE(reports[3], 5) << "the jamming step must be reported while it runs\n" << beating.err;
+  EXPECT_GE(reports[4], 3) << beating.err;
+
+  // The default heartbeat (60 s) is longer than this run: no in-progress line.
+  const Outcome plain =
+      run_simulate({"--config", (dir / "config.json").string(), "--out", (dir / "plain").string()},
+                   dir / "logs");
+  ASSERT_TRUE(plain.exited && plain.exit_code == 0) << plain.describe();
+  EXPECT_EQ(plain.err.find("in progress"), std::string::npos) << plain.err;
+}
+
+}  // namespace
+}  // namespace gcm::apps::testing
