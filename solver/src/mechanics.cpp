@@ -33,7 +33,14 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     mechanics.block.clear();
   }
 
-  // One pass for the forces and every sum over contacts.
+  // One pass for the forces and every sum over contacts. Raw pointers: the compiler
+  // cannot tell that the stores leave the vectors' own data pointers alone.
+  const double* const gap = network.gap.data();
+  const double* const hertz = network.hertz.data();
+  const double* const reduced_radius = network.reduced_radius.data();
+  const int* const second = network.second.data();
+  double* const force_out = mechanics.force.data();
+  double* const slope_out = mechanics.slope.data();
   const int chunks = (contacts + detail::kChunk - 1) / detail::kChunk;
   std::vector<ChunkSums> partial(static_cast<std::size_t>(chunks));
 #pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
@@ -43,23 +50,24 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     for (int c = chunk * detail::kChunk; c < end; ++c) {
       // Branch-free: about half the candidates are open, in no pattern a predictor can
       // learn; an open contact adds exact zeros, so the sums are the same bits.
-      const double delta = network.gap[c] + nonlocal[c];
-      const double overlap = delta > 0.0 ? delta : 0.0;
+      // std::max(0, x) is maxsd, and NaN gives 0 as the branch did.
+      const double delta = gap[c] + nonlocal[c];
+      const double overlap = std::max(0.0, delta);
+      const double open = delta > 0.0 ? 1.0 : 0.0;
       double force, slope, energy;
       if (potential == Potential::hertz) {
-        force = network.hertz[c] * overlap * std::sqrt(overlap);
-        slope = 1.5 * network.hertz[c] * std::sqrt(overlap);
+        force = hertz[c] * overlap * std::sqrt(overlap);
+        slope = 1.5 * hertz[c] * std::sqrt(overlap);
         energy = 0.4 * force * overlap;
       } else {
-        slope =
-            overlap > 0.0 ? harmonic_stiffness(network.hertz[c], network.reduced_radius[c]) : 0.0;
+        slope = harmonic_stiffness(hertz[c], reduced_radius[c]) * open;
         force = slope * overlap;
         energy = 0.5 * force * overlap;
       }
       sums.energy += energy;
       sums.total += force;
       sums.active += delta > 0.0 ? 1 : 0;
-      switch (network.second[c]) {
+      switch (second[c]) {
         case kLowerPunch:
           sums.lower += force;
           break;
@@ -72,8 +80,8 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
         default:
           break;
       }
-      mechanics.force[c] = force;
-      mechanics.slope[c] = slope;
+      force_out[c] = force;
+      slope_out[c] = slope;
     }
     partial[chunk] = sums;
   }
