@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "gcm/core/error.hpp"
 #include "gcm/io/config_io.hpp"
@@ -46,31 +47,25 @@ struct UsageError : gcm::InputError {
   using gcm::InputError::InputError;
 };
 
-double parse_heartbeat(std::string_view text) {
+// The value of `option`, a whole number (int) or a decimal (double) in [low, high]; the
+// whole text must be the number. `expected` says what is allowed, for the message.
+template <typename Number>
+Number parse_option(std::string_view option, std::string_view text, Number low, Number high,
+                    std::string_view expected) {
   std::size_t used = 0;
-  double value = -1.0;
+  Number value{};
   try {
-    value = std::stod(std::string(text), &used);
+    if constexpr (std::is_same_v<Number, int>) {
+      value = std::stoi(std::string(text), &used);
+    } else {
+      value = std::stod(std::string(text), &used);
+    }
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || !(value >= 0.0 && value <= 86400.0)) {
-    throw UsageError(fmt::format("--heartbeat: expected seconds from 0 to 86400, got '{}'", text));
-  }
-  return value;
-}
-
-int parse_threads(std::string_view text) {
-  std::size_t used = 0;
-  int value = -1;
-  try {
-    value = std::stoi(std::string(text), &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || value < 1 || value > 1024) {
-    throw UsageError(
-        fmt::format("--threads: expected a whole number from 1 to 1024, got '{}'", text));
+  // Written so that NaN fails too.
+  if (used != text.size() || !(value >= low && value <= high)) {
+    throw UsageError(fmt::format("{}: expected {}, got '{}'", option, expected, text));
   }
   return value;
 }
@@ -132,13 +127,14 @@ int main(int argc, char** argv) {
       } else if (arg == "--out") {
         request.out = value();
       } else if (arg == "--threads") {
-        request.threads = parse_threads(value());
+        request.threads =
+            parse_option("--threads", value(), 1, 1024, "a whole number from 1 to 1024");
       } else if (arg == "--resume") {
         request.resume = true;
       } else if (arg == "--quiet") {
         quiet = true;
       } else if (arg == "--heartbeat") {
-        heartbeat = parse_heartbeat(value());
+        heartbeat = parse_option("--heartbeat", value(), 0.0, 86400.0, "seconds from 0 to 86400");
       } else {
         throw UsageError(fmt::format("unknown argument '{}'", arg));
       }
