@@ -4,8 +4,8 @@
 // bounded by the step's final line) and change nothing in the results.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -40,30 +40,30 @@ TEST(Progress, HeartbeatLinesFollowTheStepAndChangeNothing) {
   ASSERT_TRUE(quiet.exited && quiet.exit_code == 0) << quiet.describe();
   EXPECT_EQ(run_difference(dir / "beating", dir / "quiet"), "");
 
-  const std::regex working(R"(^step (\d+)/4 in progress: rho [0-9.]+ newton (\d+) fire (\d+) )");
-  const std::regex done(R"(^step (\d+)/4 rho [0-9.]+ newton (\d+) fire (\d+) )");
+  // std::sscanf, not std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized under ASan.
   std::map<int, Counts> last_working;
   std::map<int, int> reports;
   std::istringstream lines(beating.err);
   std::string line;
   int completed = 0;
   while (std::getline(lines, line)) {
-    std::smatch match;
-    if (std::regex_search(line, match, working)) {
-      const int step = std::stoi(match[1]);
+    int step = 0, steps = 0;
+    double density = 0.0;
+    Counts now;
+    if (std::sscanf(line.c_str(), "step %d/%d in progress: rho %lf newton %d fire %d", &step,
+                    &steps, &density, &now.newton, &now.fire) == 5) {
       EXPECT_EQ(step, completed + 1) << "a report of a step not in progress: " << line;
-      const Counts now{std::stoi(match[2]), std::stoi(match[3])};
       Counts& before = last_working[step];
       EXPECT_GE(now.newton, before.newton) << line;
       EXPECT_GE(now.fire, before.fire) << line;
       before = now;
       ++reports[step];
-    } else if (std::regex_search(line, match, done)) {
-      const int step = std::stoi(match[1]);
+    } else if (std::sscanf(line.c_str(), "step %d/%d rho %lf newton %d fire %d", &step, &steps,
+                           &density, &now.newton, &now.fire) == 5) {
       EXPECT_EQ(step, completed + 1) << line;
       completed = step;
-      EXPECT_LE(last_working[step].newton, std::stoi(match[2])) << line;
-      EXPECT_LE(last_working[step].fire, std::stoi(match[3])) << line;
+      EXPECT_LE(last_working[step].newton, now.newton) << line;
+      EXPECT_LE(last_working[step].fire, now.fire) << line;
     }
   }
   EXPECT_EQ(completed, 4) << beating.err;
