@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "gcm/solver/hertz.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
@@ -48,16 +49,16 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     ChunkSums sums;
     const int end = std::min(contacts, (chunk + 1) * detail::kChunk);
     for (int c = chunk * detail::kChunk; c < end; ++c) {
-      // Branch-free: about half the candidates are open, in no pattern a predictor can
-      // learn; an open contact adds exact zeros, so the sums are the same bits.
-      // std::max(0, x) is maxsd, and NaN gives 0 as the branch did.
+      // No branch on open contacts here (about half the candidates, in no pattern a
+      // predictor can learn): they add exact zeros, so the sums are the same bits.
+      // std::max(0, x) is maxsd, and NaN gives 0.
       const double delta = gap[c] + nonlocal[c];
       const double overlap = std::max(0.0, delta);
       const double open = delta > 0.0 ? 1.0 : 0.0;
       double force, slope, energy;
       if (potential == Potential::hertz) {
-        force = hertz[c] * overlap * std::sqrt(overlap);
-        slope = 1.5 * hertz[c] * std::sqrt(overlap);
+        force = hertz_force(hertz[c], overlap);
+        slope = hertz_force_derivative(hertz[c], overlap);
         energy = 0.4 * force * overlap;
       } else {
         slope = harmonic_stiffness(hertz[c], reduced_radius[c]) * open;
