@@ -13,6 +13,8 @@ struct StepProgress {
   int nonlocal_iterations = 0;
   int relaxation_iterations = 0;  ///< FIRE iterations (harmonic and Hertz phases)
   double residual = 0.0;          ///< max |net force| / mean contact force
+  double max_net_force = 0.0;     ///< max |net force|, N (in-progress lines)
+  double force_threshold = 0.0;   ///< the criterion max |net force| must meet, N
   bool unloaded = false;          ///< converged through the absolute force floor (printed)
   double step_seconds = 0.0;
 };

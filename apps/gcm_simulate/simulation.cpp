@@ -237,6 +237,8 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
             .nonlocal_iterations = so_far.nonlocal_iterations,
             .relaxation_iterations = so_far.relaxation_iterations,
             .residual = so_far.residual,
+            .max_net_force = so_far.max_net_force,
+            .force_threshold = so_far.force_threshold,
             .step_seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start)
                     .count()});

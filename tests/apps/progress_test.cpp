@@ -4,6 +4,7 @@
 // bounded by the step's final line) and change nothing in the results.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -46,6 +47,7 @@ TEST(Progress, HeartbeatLinesFollowTheStepAndChangeNothing) {
   std::istringstream lines(beating.err);
   std::string line;
   int completed = 0;
+  int unmet = 0;  // reports of a step whose criterion was not yet met
   while (std::getline(lines, line)) {
     int step = 0, steps = 0;
     double density = 0.0;
@@ -53,6 +55,18 @@ TEST(Progress, HeartbeatLinesFollowTheStepAndChangeNothing) {
     if (std::sscanf(line.c_str(), "step %d/%d in progress: rho %lf newton %d fire %d", &step,
                     &steps, &density, &now.newton, &now.fire) == 5) {
       EXPECT_EQ(step, completed + 1) << "a report of a step not in progress: " << line;
+      // The forces in newtons beside the relative residual (the floor criterion of an
+      // unloaded bed is absolute): finite, the target positive.
+      double max_force = -1.0, target = -1.0;
+      const std::size_t forces = line.find(" max force ");
+      ASSERT_NE(forces, std::string::npos) << line;
+      ASSERT_EQ(
+          std::sscanf(line.c_str() + forces, " max force %lf N target %lf N", &max_force, &target),
+          2)
+          << line;
+      EXPECT_TRUE(std::isfinite(max_force) && max_force >= 0.0) << line;
+      EXPECT_TRUE(std::isfinite(target) && target > 0.0) << line;
+      if (max_force > target) ++unmet;
       Counts& before = last_working[step];
       EXPECT_GE(now.newton, before.newton) << line;
       EXPECT_GE(now.fire, before.fire) << line;
@@ -69,6 +83,7 @@ TEST(Progress, HeartbeatLinesFollowTheStepAndChangeNothing) {
   EXPECT_EQ(completed, 4) << beating.err;
   EXPECT_GE(reports[3], 5) << "the jamming step must be reported while it runs\n" << beating.err;
   EXPECT_GE(reports[4], 3) << beating.err;
+  EXPECT_GT(unmet, 0) << beating.err;
 
   // The default heartbeat (60 s) is longer than this run: no in-progress line.
   const Outcome plain =
