@@ -14,9 +14,11 @@
 # bed unjams on the harmonic surrogate) 18 minutes; the steps after it, where the bed
 # jams, creep through rearrangements for hundreds of thousands of relaxation iterations
 # (bench/RESULTS.md, rounds 7-9: step 41, rho 0.625, took 2 hours and 1.1 million
-# iterations on two cores, and ended unjammed). The same schedule at 10,000 spheres runs to rho = 1 in 43
-# minutes on one core, two thirds of it at the jamming point; scaled by the cost per
-# iteration, a 40,000-sphere Hertz run takes about 3 hours. The nonlocal runs cost more
+# iterations on two cores, and ended unjammed; step 42, rho 0.6275, creeps the same way,
+# round 10). The same schedule at 10,000 spheres runs to rho = 1 in 43 minutes on one
+# core, two thirds of it at the jamming point. At 40,000 spheres steps 1-41 alone take
+# 2.5 hours, so a Hertz run takes many hours and, on a machine that does not outlast a
+# working session, more than one session (--resume below). The nonlocal runs cost more
 # (in the 800-sphere reference runs, reports/reference/README.md, 12 to 29 times the CPU
 # time of the Hertz ones). Start it in the background (nohup, tmux) and expect the four
 # runs to take a long time.
