@@ -101,9 +101,10 @@ int run(int argc, char** argv) {
       next_line = elapsed + heartbeat;
       fmt::print(stderr,
                  "step {} in progress: Newton {} CG {} FIRE {} residual {:.3g} max force {:.3e} N "
-                 "target {:.3e} N | {:.0f} s\n",
+                 "target {:.3e} N mean force {:.3e} N | {:.0f} s\n",
                  step, so_far.iterations, so_far.linear_iterations, so_far.relaxation_iterations,
-                 so_far.residual, so_far.max_net_force, so_far.force_threshold, elapsed);
+                 so_far.residual, so_far.max_net_force, so_far.force_threshold,
+                 so_far.mean_contact_force, elapsed);
     };
     converged = gcm::solver::compaction_step(previous, materials, z_upper, *law, config.compaction,
                                              options, next, report, progress);

@@ -66,14 +66,17 @@ void Progress::working(const StepProgress& progress) {
   const double left = seconds_per_step_ * (progress.steps - progress.step + 1);
   // The forces in newtons too: below jamming the criterion is the absolute floor, and the
   // relative residual stays near 10 while max |net force| falls by eight decades to it.
+  // The mean contact force shows the creep at the jamming point for what it is: the
+  // packing shedding its load (six decades in step 41 of the paper's 40,000-sphere run).
   if (!terminal_) {
     fmt::print(stderr,
                "step {}/{} in progress: rho {:.4f} newton {} fire {} fixed-point {} residual "
-               "{:.2e} max force {:.2e} N target {:.2e} N step {:.1f} s elapsed {}\n",
+               "{:.2e} max force {:.2e} N target {:.2e} N mean force {:.2e} N step {:.1f} s "
+               "elapsed {}\n",
                progress.step, progress.steps, progress.relative_density, progress.newton_iterations,
                progress.relaxation_iterations, progress.nonlocal_iterations, progress.residual,
-               progress.max_net_force, progress.force_threshold, progress.step_seconds,
-               clock_time(elapsed));
+               progress.max_net_force, progress.force_threshold, progress.mean_contact_force,
+               progress.step_seconds, clock_time(elapsed));
     return;
   }
   draw_bar(progress, progress.step - 1, elapsed, left);

@@ -11,11 +11,12 @@ struct StepProgress {
   double relative_density = 0.0;
   int newton_iterations = 0;
   int nonlocal_iterations = 0;
-  int relaxation_iterations = 0;  ///< FIRE iterations (harmonic and Hertz phases)
-  double residual = 0.0;          ///< max |net force| / mean contact force
-  double max_net_force = 0.0;     ///< max |net force|, N (in-progress lines)
-  double force_threshold = 0.0;   ///< the criterion max |net force| must meet, N
-  bool unloaded = false;          ///< converged through the absolute force floor (printed)
+  int relaxation_iterations = 0;    ///< FIRE iterations (harmonic and Hertz phases)
+  double residual = 0.0;            ///< max |net force| / mean contact force
+  double max_net_force = 0.0;       ///< max |net force|, N (in-progress lines)
+  double force_threshold = 0.0;     ///< the criterion max |net force| must meet, N
+  double mean_contact_force = 0.0;  ///< mean P over active contacts, N (in-progress lines)
+  bool unloaded = false;            ///< converged through the absolute force floor (printed)
   double step_seconds = 0.0;
 };
 

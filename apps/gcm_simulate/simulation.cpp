@@ -239,6 +239,7 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
             .residual = so_far.residual,
             .max_net_force = so_far.max_net_force,
             .force_threshold = so_far.force_threshold,
+            .mean_contact_force = so_far.mean_contact_force,
             .step_seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start)
                     .count()});

@@ -16,6 +16,9 @@
 namespace gcm::apps::testing {
 namespace {
 
+// The config's solver.force_tolerance: the default (DESIGN.md).
+constexpr double kForceTolerance = 1e-9;
+
 struct Counts {
   int newton = 0;
   int fire = 0;
@@ -57,15 +60,19 @@ TEST(Progress, HeartbeatLinesFollowTheStepAndChangeNothing) {
       EXPECT_EQ(step, completed + 1) << "a report of a step not in progress: " << line;
       // The forces in newtons beside the relative residual (the floor criterion of an
       // unloaded bed is absolute): finite, the target positive.
-      double max_force = -1.0, target = -1.0;
+      double max_force = -1.0, target = -1.0, mean_force = -1.0;
       const std::size_t forces = line.find(" max force ");
       ASSERT_NE(forces, std::string::npos) << line;
-      ASSERT_EQ(
-          std::sscanf(line.c_str() + forces, " max force %lf N target %lf N", &max_force, &target),
-          2)
+      ASSERT_EQ(std::sscanf(line.c_str() + forces, " max force %lf N target %lf N mean force %lf N",
+                            &max_force, &target, &mean_force),
+                3)
           << line;
       EXPECT_TRUE(std::isfinite(max_force) && max_force >= 0.0) << line;
       EXPECT_TRUE(std::isfinite(target) && target > 0.0) << line;
+      // The target is max(force_tolerance x mean force, floor): never below the relative
+      // part (0.5 % for the three printed digits of each).
+      EXPECT_TRUE(std::isfinite(mean_force) && mean_force >= 0.0) << line;
+      EXPECT_GE(target, 0.995 * kForceTolerance * mean_force) << line;
       if (max_force > target) ++unmet;
       Counts& before = last_working[step];
       EXPECT_GE(now.newton, before.newton) << line;
