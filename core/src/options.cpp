@@ -67,6 +67,12 @@ std::string CompactionOptions::validate() const {
     }
   }
   if (max_bisections < 0 || max_bisections > 20) return "max_bisections must be in [0, 20]";
+  if (!skip.empty()) {
+    if (skip.size() != 2) return "skip must be [low, high]: two relative densities";
+    if (!(skip[0] > 0.0 && skip[0] < skip[1] && skip[1] <= 2.0)) {
+      return "skip must be [low, high] with 0 < low < high <= 2";
+    }
+  }
   return {};
 }
 

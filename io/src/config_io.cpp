@@ -279,7 +279,7 @@ void read_compaction(const ObjectReader& top, CompactionOptions& compaction) {
   if (value == nullptr) return;
   const ObjectReader reader(
       *value, top.path_of("compaction"),
-      {"steps", "final_relative_density", "schedule", "densities", "max_bisections"});
+      {"steps", "final_relative_density", "schedule", "densities", "max_bisections", "skip"});
   reader.read("steps", compaction.steps);
   reader.read("final_relative_density", compaction.final_relative_density);
   std::string schedule = to_string(compaction.schedule);
@@ -290,6 +290,7 @@ void read_compaction(const ObjectReader& top, CompactionOptions& compaction) {
   }
   reader.read("densities", compaction.densities);
   reader.read("max_bisections", compaction.max_bisections);
+  reader.read("skip", compaction.skip);
   reader.check(compaction.validate());
 }
 
@@ -458,6 +459,7 @@ OrderedJson config_to_json_value(const SimulationConfig& config) {
   compaction_json["schedule"] = to_string(compaction.schedule);
   if (compaction.schedule == Schedule::list) compaction_json["densities"] = compaction.densities;
   compaction_json["max_bisections"] = compaction.max_bisections;
+  if (!compaction.skip.empty()) compaction_json["skip"] = compaction.skip;
 
   const EquilibriumOptions& solver = config.solver;
   OrderedJson solver_json;

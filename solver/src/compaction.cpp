@@ -106,6 +106,20 @@ std::vector<double> punch_schedule(const Packing& packing, const Die& bed_die,
       heights.push_back(bed_die.z_lower + height_for_density(packing, bed_die, densities[k - 1]));
     }
   }
+  if (!options.skip.empty()) {
+    const auto inside = [&](double z_upper) {
+      Die die = bed_die;
+      die.z_upper = z_upper;
+      const double density = relative_density(packing, die);
+      return density > options.skip[0] && density < options.skip[1];
+    };
+    if (inside(heights.back())) {
+      throw InputError(fmt::format("compaction.skip ({}, {}) holds the final density {:.6f}",
+                                   options.skip[0], options.skip[1], final_density));
+    }
+    // The bed's own height (index 0) is never a step.
+    heights.erase(std::remove_if(heights.begin() + 1, heights.end(), inside), heights.end());
+  }
   return heights;
 }
 

@@ -505,6 +505,7 @@ void expect_same_config(const SimulationConfig& a, const SimulationConfig& b) {
   EXPECT_EQ(a.compaction.schedule, b.compaction.schedule);
   EXPECT_EQ(a.compaction.densities, b.compaction.densities);
   EXPECT_EQ(a.compaction.max_bisections, b.compaction.max_bisections);
+  EXPECT_EQ(a.compaction.skip, b.compaction.skip);
   const EquilibriumOptions& sa = a.solver;
   const EquilibriumOptions& sb = b.solver;
   EXPECT_EQ(sa.force_tolerance, sb.force_tolerance);
@@ -535,7 +536,8 @@ const char* const kEveryField = R"({
           "relaxation": 0.7, "near_gap": 0.15, "min_half_angle_sine": 0.04,
           "divergence_radii": 0.9},
   "compaction": {"steps": 40, "final_relative_density": 0.95, "schedule": "list",
-                 "densities": [0.6, 0.7, 0.8, 0.95], "max_bisections": 3},
+                 "densities": [0.6, 0.7, 0.8, 0.95], "max_bisections": 3,
+                 "skip": [0.6300000000000001, 0.7333333333333333]},
   "solver": {"force_tolerance": 2e-9, "absolute_force_floor": 1e-13, "max_iterations": 77,
              "linear_tolerance": 0.05, "max_linear_iterations": 999, "trust_radius": 0.1,
              "neighbour_skin": 0.4, "relaxation_iterations": 1000, "relaxation_target": 1e-5,

@@ -5,4 +5,5 @@ gcm_add_test(gcm_solver_tests
     equilibrium_test.cpp
     kernels_test.cpp
     polydisperse_deposition_test.cpp
+    punch_schedule_test.cpp
   LIBS gcm::solver OpenMP::OpenMP_CXX)

@@ -81,6 +81,11 @@ struct CompactionOptions {
   Schedule schedule = Schedule::displacement;  ///< uniform in punch displacement by default
   std::vector<double> densities;               ///< the schedule when schedule == list, increasing
   int max_bisections = 6;  ///< a failed step is retried with 2, 4, ... sub-steps. [0, 20]
+  /// Empty, or {low, high} with 0 < low < high: the scheduled steps whose relative
+  /// density lies strictly between the two are not solved, so the step after the last
+  /// density <= low goes straight to the first >= high. For crossing the jamming point
+  /// in one step, where a uniform step creeps for hours (bench/RESULTS.md, round 11).
+  std::vector<double> skip;
 
   std::string validate() const;
 };

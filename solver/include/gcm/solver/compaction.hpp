@@ -25,8 +25,9 @@ struct StepReport {
 
 /// Upper punch positions z_upper[k], k = 0..N (k = 0: the bed's), m. The lower punch
 /// stays. Displacement schedule: uniform in z_upper; density: uniform in rho; list:
-/// the given densities (N = their count). Throws InputError when the final density
-/// is not above the bed's.
+/// the given densities (N = their count). Steps inside options.skip are then dropped
+/// (N shrinks). Throws InputError when the final density is not above the bed's or
+/// lies inside the skipped window. O(N).
 std::vector<double> punch_schedule(const Packing& packing, const Die& bed_die,
                                    const CompactionOptions& options);
 
