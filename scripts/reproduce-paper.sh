@@ -21,7 +21,9 @@
 # working session, more than one session (--resume below). The nonlocal runs cost more
 # (in the 800-sphere reference runs, reports/reference/README.md, 12 to 29 times the CPU
 # time of the Hertz ones). Start it in the background (nohup, tmux) and expect the four
-# runs to take a long time.
+# runs to take a long time. data/configs/paper-hertz-nu035-skip.json crosses the jamming
+# point (steps 41-46) in one step, which took 62,000 iterations instead of a million per
+# step (README, "Reproducing the paper"); run it with gcm-simulate directly.
 #
 # Resumable: the runs are RUNS/hertz-nu035, RUNS/hertz-nu045, RUNS/nonlocal-nu035 and
 # RUNS/nonlocal-nu045, simulated one after the other; when a run directory exists,
