@@ -3,14 +3,16 @@
 // a 40,000-sphere run) without rerunning everything before them.
 //
 //   gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S]
+//                   [--to-density RHO]
 //
 // Reads the run's resolved config and frame STEP - 1, solves step STEP to the punch
 // position frame STEP has in run.json (or, when the run stopped before it, the one the
-// config's schedule gives), and prints the equilibrium summary: Newton, CG, FIRE and
-// fixed-point iterations, residual and seconds. --repeat K solves it K times and prints
-// the median time. --heartbeat S prints a line to stderr every S seconds while a solve
-// runs (a step at jamming can take an hour). Exit status 0 when the step converged, 1
-// when not, 2 on bad input.
+// config's schedule gives; with --to-density, the one of relative density RHO, for
+// trying another schedule from the same frame), and prints the equilibrium summary:
+// Newton, CG, FIRE and fixed-point iterations, residual and seconds. --repeat K solves
+// it K times and prints the median time. --heartbeat S prints a line to stderr every S
+// seconds while a solve runs (a step at jamming can take an hour). Exit status 0 when
+// the step converged, 1 when not, 2 on bad input.
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include "gcm/core/error.hpp"
+#include "gcm/core/packing.hpp"
 #include "gcm/io/frame_io.hpp"
 #include "gcm/io/run_manifest.hpp"
 #include "gcm/solver/compaction.hpp"
@@ -39,12 +42,25 @@ int parse_count(std::string_view text, std::string_view what) {
   return value;
 }
 
+double parse_density(std::string_view text) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc{} || end != text.data() + text.size() || !(value > 0.0 && value <= 2.0)) {
+    throw gcm::InputError(
+        fmt::format("--to-density: expected a relative density in (0, 2], got '{}'", text));
+  }
+  return value;
+}
+
 int run(int argc, char** argv) {
   std::vector<std::string_view> positional;
   int threads = 1, repeat = 1, heartbeat = 0;
+  double to_density = 0.0;  // 0: the run's own step
   for (int k = 1; k < argc; ++k) {
     const std::string_view arg = argv[k];
-    if ((arg == "--threads" || arg == "--repeat" || arg == "--heartbeat") && k + 1 < argc) {
+    if (arg == "--to-density" && k + 1 < argc) {
+      to_density = parse_density(argv[++k]);
+    } else if ((arg == "--threads" || arg == "--repeat" || arg == "--heartbeat") && k + 1 < argc) {
       (arg == "--threads"  ? threads
        : arg == "--repeat" ? repeat
                            : heartbeat) = parse_count(argv[++k], arg);
@@ -56,7 +72,8 @@ int run(int argc, char** argv) {
   }
   if (positional.size() != 2 || repeat < 1) {
     throw gcm::InputError(
-        "usage: gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S]");
+        "usage: gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S] "
+        "[--to-density RHO]");
   }
   const std::filesystem::path dir{std::string(positional[0])};
   const int step = parse_count(positional[1], "STEP");
@@ -68,7 +85,15 @@ int run(int argc, char** argv) {
   double z_upper = 0.0;
   const auto record = std::find_if(manifest.frames.begin(), manifest.frames.end(),
                                    [&](const gcm::io::FrameRecord& r) { return r.step == step; });
-  if (record != manifest.frames.end()) {
+  if (to_density > 0.0) {
+    const double from_density = gcm::relative_density(previous.packing, previous.die);
+    if (!(to_density > from_density)) {
+      throw gcm::InputError(fmt::format("--to-density {} is not above frame {}'s density {:.6f}",
+                                        to_density, step - 1, from_density));
+    }
+    z_upper =
+        previous.die.z_lower + gcm::height_for_density(previous.packing, previous.die, to_density);
+  } else if (record != manifest.frames.end()) {
     z_upper = record->z_upper;
   } else {
     const gcm::Frame bed = gcm::io::read_frame(gcm::io::frame_path(dir, 0));
