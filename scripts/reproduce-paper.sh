@@ -14,8 +14,8 @@
 # bed unjams on the harmonic surrogate) 18 minutes; the steps after it, where the bed
 # jams, creep through rearrangements for hundreds of thousands of relaxation iterations
 # (bench/RESULTS.md, rounds 7-9: step 41, rho 0.625, took 2 hours and 1.1 million
-# iterations on two cores, and ended unjammed; step 42, rho 0.6275, creeps the same way,
-# round 10). The same schedule at 10,000 spheres runs to rho = 1 in 43 minutes on one
+# iterations on two cores, and ended unjammed; step 42, rho 0.6275, where the bed jams,
+# another 507,000, round 11). The same schedule at 10,000 spheres runs to rho = 1 in 43 minutes on one
 # core, two thirds of it at the jamming point. At 40,000 spheres steps 1-41 alone take
 # 2.5 hours, so a Hertz run takes many hours and, on a machine that does not outlast a
 # working session, more than one session (--resume below). The nonlocal runs cost more
@@ -23,9 +23,9 @@
 # time of the Hertz ones). Start it in the background (nohup, tmux) and expect the four
 # runs to take a long time. --skip-jamming runs data/configs/paper-NAME-skip.json instead:
 # the same runs with the jamming window (rho 0.6225-0.6415, steps 41-46) crossed in one
-# step (compaction.skip), which took 62,000 relaxation iterations where each uniform step
-# there takes about a million (README, "Reproducing the paper"; the window was measured
-# on the Hertz nu = 0.35 run).
+# step (compaction.skip), which took 81,604 relaxation iterations (14 minutes on one
+# core) where steps 41-42 of the uniform schedule take 1.6 million (README, "Reproducing
+# the paper"; the window was measured on the Hertz nu = 0.35 run).
 #
 # Resumable: the runs are RUNS/hertz-nu035, RUNS/hertz-nu045, RUNS/nonlocal-nu035 and
 # RUNS/nonlocal-nu045, simulated one after the other; when a run directory exists,
