@@ -27,7 +27,8 @@ struct StepReport {
 /// stays. Displacement schedule: uniform in z_upper; density: uniform in rho; list:
 /// the given densities (N = their count). Steps inside options.skip are then dropped
 /// (N shrinks). Throws InputError when the final density is not above the bed's or
-/// lies inside the skipped window. O(N).
+/// lies inside the skipped window. O(N + particles); with skip O(N x particles): each
+/// height's relative_density, so the window's edges compare exactly as frames' densities.
 std::vector<double> punch_schedule(const Packing& packing, const Die& bed_die,
                                    const CompactionOptions& options);
 
