@@ -15,12 +15,12 @@
 # jams, creep through rearrangements for hundreds of thousands of relaxation iterations
 # (bench/RESULTS.md, rounds 7-9: step 41, rho 0.625, took 2 hours and 1.1 million
 # iterations on two cores, and ended unjammed; step 42, rho 0.6275, where the bed jams,
-# another 507,000, round 11). The same schedule at 10,000 spheres runs to rho = 1 in 43 minutes on one
-# core, two thirds of it at the jamming point. At 40,000 spheres steps 1-41 alone take
-# 2.5 hours, so a Hertz run takes many hours and, on a machine that does not outlast a
-# working session, more than one session (--resume below). The nonlocal runs cost more
-# (in the 800-sphere reference runs, reports/reference/README.md, 12 to 29 times the CPU
-# time of the Hertz ones). Start it in the background (nohup, tmux) and expect the four
+# another 507,000, round 11). The same schedule at 10,000 spheres runs to rho = 1 in 43
+# minutes on one core, two thirds of it at the jamming point. At 40,000 spheres steps
+# 1-41 alone take 2.5 hours, so a Hertz run takes many hours and, on a machine that does
+# not outlast a working session, more than one session (--resume below). The nonlocal
+# runs cost more (in the 800-sphere reference runs, reports/reference/README.md, 12 to 29
+# times the CPU time of the Hertz ones). Start it in the background (nohup, tmux) and expect the four
 # runs to take a long time. --skip-jamming runs data/configs/paper-NAME-skip.json instead:
 # the same runs with the jamming window (rho 0.6225-0.6415, steps 41-46) crossed in one
 # step (compaction.skip), which took 81,604 relaxation iterations (14 minutes on one

@@ -10,14 +10,12 @@
 #include <sstream>
 #include <string>
 
+#include "gcm/core/options.hpp"
 #include "run_fixtures.hpp"
 #include "simulate_process.hpp"
 
 namespace gcm::apps::testing {
 namespace {
-
-// The config's solver.force_tolerance: the default (DESIGN.md).
-constexpr double kForceTolerance = 1e-9;
 
 struct Counts {
   int newton = 0;
@@ -72,7 +70,8 @@ TEST(Progress, HeartbeatLinesFollowTheStepAndChangeNothing) {
       // The target is max(force_tolerance x mean force, floor): never below the relative
       // part (0.5 % for the three printed digits of each).
       EXPECT_TRUE(std::isfinite(mean_force) && mean_force >= 0.0) << line;
-      EXPECT_GE(target, 0.995 * kForceTolerance * mean_force) << line;
+      // (The config leaves solver.force_tolerance at its default.)
+      EXPECT_GE(target, 0.995 * EquilibriumOptions{}.force_tolerance * mean_force) << line;
       if (max_force > target) ++unmet;
       Counts& before = last_working[step];
       EXPECT_GE(now.newton, before.newton) << line;
