@@ -60,6 +60,18 @@ constexpr double kCreepForceProgress = 0.5;
 constexpr double kFixedPointForcing = 1e-3;
 constexpr double kFixedPointLoosest = 1e-4;
 
+// ... and not at every FIRE iteration: between solves gNL stays frozen (the paper's
+// staggered strategy, as in the Newton steps), and the next solve comes after as many
+// iterations as keep the drift of gNL, max |gNL change| / max (g + gNL), below
+// kStaleForcing x the relative residual (the drift is taken as linear in the
+// iterations, from the last interval; at most doubled, at most kMostFrozen). The
+// criterion and every hand-over still use gNL solved exactly. On the 800-sphere
+// nonlocal reference runs this cut the fixed-point iterations 3-6 fold and the run
+// time 4-5 fold (bench/RESULTS.md, round 12); a fixed interval of 20 made one step
+// of them take 524,000 FIRE iterations, one of 10 none.
+constexpr double kStaleForcing = 0.1;
+constexpr int kMostFrozen = 32;
+
 // The Newton model: the exact stiffness on the load-bearing backbone, the convex one
 // at particles with fewer than four contacts (see Stiffness::backbone). The exact
 // model everywhere stops CG at the first unstable particle; the convex one everywhere
@@ -219,6 +231,26 @@ void refresh_network(EquilibriumState& state, EquilibriumSummary& summary) {
   }
 }
 
+// How many FIRE iterations gNL may stay frozen after a solve that followed `interval`
+// frozen ones: the drift of gNL over them (relative to the largest overlap) scaled
+// linearly to kStaleForcing x `residual`, at most doubled and within [1, kMostFrozen];
+// `current` when a rebuild renumbered the contacts (no drift to measure). For Hertz gNL
+// never drifts: the interval grows to kMostFrozen. O(M).
+int next_refresh_interval(const EquilibriumState& state, const std::vector<double>& before,
+                          int interval, int current, double residual) {
+  if (before.size() != state.nonlocal.size()) return current;
+  double drift = 0.0, largest = 0.0;
+  for (std::size_t c = 0; c < before.size(); ++c) {
+    drift = std::max(drift, std::abs(state.nonlocal[c] - before[c]));
+    largest = std::max(largest, state.network.gap[c] + state.nonlocal[c]);
+  }
+  const double relative = largest > 0.0 ? drift / largest : 0.0;
+  const double allowed = 2.0 * interval;
+  const double next =
+      relative > 0.0 ? std::min(allowed, interval * kStaleForcing * residual / relative) : allowed;
+  return std::clamp(static_cast<int>(next), 1, kMostFrozen);
+}
+
 }  // namespace
 
 std::string to_string(Termination termination) {
@@ -359,6 +391,9 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     // The law's windows: progress in energy or in max |net force| refunds the window.
     double lowest_force = summary.max_net_force, lowest_force_before_window = lowest_force;
     int window_iterations = 0;
+    // FIRE iterations since gNL was last solved, and how many to wait before the next.
+    int frozen_for = 0, refresh_interval = 1;
+    std::vector<double> nonlocal_before;
     const int particles = state.network.particle_count();
     Eigen::VectorXd mass;
     local_stiffness(state.mechanics, mass);
@@ -401,6 +436,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         }
       }
       x() += dt * velocity;
+      const int rebuilds_before = summary.neighbour_rebuilds;
       refresh_network(state, summary);
       if (surrogate) {
         // gNL stays frozen; the law's criterion is checked every kCheckEvery steps.
@@ -437,8 +473,20 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         return summary.max_net_force <=
                std::max(summary.force_threshold, relaxation_target * summary.mean_contact_force);
       };
-      if (!evaluate_law(std::min(kFixedPointForcing * summary.residual, kFixedPointLoosest))) {
-        return false;
+      // A rebuild gives new contacts gNL = 0: solve at once.
+      if (++frozen_for >= refresh_interval || summary.neighbour_rebuilds != rebuilds_before) {
+        const double residual_before = summary.residual;
+        nonlocal_before = state.nonlocal;
+        if (!evaluate_law(std::min(kFixedPointForcing * residual_before, kFixedPointLoosest))) {
+          return false;
+        }
+        refresh_interval = next_refresh_interval(state, nonlocal_before, frozen_for,
+                                                 refresh_interval, residual_before);
+        frozen_for = 0;
+      } else {
+        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+        measure();
+        if (!std::isfinite(summary.max_net_force)) return false;
       }
       local_stiffness(state.mechanics, mass, /*raise=*/true);
       if (relaxed()) {

@@ -11,26 +11,17 @@
 #include "reduction.hpp"
 
 namespace gcm::solver {
-namespace {
 
-// The linear map gNL = A P: for contact c, A's row lists (k, C_p(c,k)) over both
-// particle ends p of c (first, then second) and every other contact k of p, in the
-// order of p's incidence list. Positions are fixed during a solve, so A is built once
-// per call; C_p(c,k) = C_p(k,c), so each pair of contacts at a particle is computed
-// once and written into both rows (half the square roots and divisions; the build
-// was 40 % of a nonlocal run's time at one build per FIRE iteration).
-struct Coupling {
-  std::vector<int> offset;
-  std::vector<int> contact;
-  std::vector<double> compliance;
-  int clamped = 0;
-};
-
-Coupling build_coupling(const ContactNetwork& network, double min_half_angle_sine) {
+// A's row for contact c lists its couplings seen from its first particle, then from its
+// second, each in the order of that particle's incidence list. Positions are fixed during
+// a solve, so A is built once per call; C_p(c,k) = C_p(k,c), so each pair of contacts at a
+// particle is computed once and written into both rows (half the square roots and
+// divisions; the build was 40 % of a nonlocal run's time at one build per FIRE iteration).
+void NonlocalLaw::build_coupling(const ContactNetwork& network, double min_half_angle_sine,
+                                 Coupling& coupling) {
   const int count = network.size();
   const int particles = network.particle_count();
   auto others = [&](int p) { return static_cast<int>(network.contacts_of(p).size()) - 1; };
-  Coupling coupling;
   coupling.offset.assign(count + 1, 0);
   for (int c = 0; c < count; ++c) {
     const int second = network.second[c];
@@ -72,10 +63,7 @@ Coupling build_coupling(const ContactNetwork& network, double min_half_angle_sin
     }
   }
   coupling.clamped = clamped;
-  return coupling;
 }
-
-}  // namespace
 
 NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
                                             std::vector<double>& nonlocal, double tolerance) const {
@@ -83,7 +71,9 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   nonlocal.resize(count, 0.0);
   NonlocalSummary summary;
   if (count == 0) return summary;
-  const Coupling coupling = build_coupling(network, options_.min_half_angle_sine);
+  Workspace& work = work_;
+  build_coupling(network, options_.min_half_angle_sine, work.coupling);
+  const Coupling& coupling = work.coupling;
   summary.clamped_angles = coupling.clamped;
   const double mean_radius = network.radius.mean();
   const double divergence_limit = options_.divergence_radii * mean_radius;
@@ -91,7 +81,8 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   const double stop =
       tolerance > options_.tolerance && std::isfinite(tolerance) ? tolerance : options_.tolerance;
 
-  Eigen::VectorXd force(count);
+  Eigen::VectorXd& force = work.force;
+  force.resize(count);
   // T(gNL) = A P(g + gNL).
   auto apply = [&](const Eigen::VectorXd& g_nonlocal, Eigen::VectorXd& image) {
 #pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
@@ -108,15 +99,25 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     }
   };
 
-  Eigen::VectorXd current = Eigen::Map<const Eigen::VectorXd>(nonlocal.data(), count);
-  Eigen::VectorXd image(count), residual(count), previous_image(count), previous_residual(count);
+  Eigen::VectorXd& current = work.current;
+  current = Eigen::Map<const Eigen::VectorXd>(nonlocal.data(), count);
+  Eigen::VectorXd &image = work.image, &residual = work.residual;
+  Eigen::VectorXd &previous_image = work.previous_image,
+                  &previous_residual = work.previous_residual;
+  image.resize(count);
+  residual.resize(count);
+  previous_image.resize(count);
+  previous_residual.resize(count);
   const int depth = options_.anderson_depth;
-  Eigen::MatrixXd delta_residual(count, std::max(depth, 1)), delta_image(count, std::max(depth, 1));
+  Eigen::MatrixXd &delta_residual = work.delta_residual, &delta_image = work.delta_image;
+  delta_residual.resize(count, std::max(depth, 1));
+  delta_image.resize(count, std::max(depth, 1));
   int history = 0;  // columns in use
   int next = 0;     // ring-buffer slot to write
   // Gram matrix of the delta_residual columns in use: only the row of the newest column
   // changes from one iteration to the next.
-  Eigen::MatrixXd gram(std::max(depth, 1), std::max(depth, 1));
+  Eigen::MatrixXd& gram = work.gram;
+  gram.resize(std::max(depth, 1), std::max(depth, 1));
   auto column_dot = [&](const double* a, const double* b) {
     return detail::deterministic_sum(count, [&](int k) { return a[k] * b[k]; });
   };

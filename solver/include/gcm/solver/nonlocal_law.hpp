@@ -1,4 +1,7 @@
 #pragma once
+#include <Eigen/Core>
+#include <vector>
+
 #include "gcm/solver/contact_law.hpp"
 
 namespace gcm::solver {
@@ -10,6 +13,10 @@ namespace gcm::solver {
 /// fixed-point iteration with Anderson acceleration, warm-started; divergence (gNL
 /// beyond divergence_radii R or non-finite) and stagnation are reported as
 /// "no nonlocal equilibrium". Cost per iteration O(sum_p Z_p^2), about 170 N.
+/// The law keeps its work arrays from one solve to the next (a FIRE relaxation solves
+/// once per iteration, and allocating the coupling every time cost a sixth of a
+/// 40,000-sphere step in page faults), so one law object must not solve two networks
+/// at the same time.
 class NonlocalLaw final : public ContactLaw {
  public:
   explicit NonlocalLaw(const NonlocalOptions& options) : options_(options) {}
@@ -20,7 +27,25 @@ class NonlocalLaw final : public ContactLaw {
   const NonlocalOptions& options() const { return options_; }
 
  private:
+  /// The linear map gNL = A P of one solve: for contact c, A's row lists (k, C_p(c,k))
+  /// over both particle ends p of c and every other contact k of p.
+  struct Coupling {
+    std::vector<int> offset;
+    std::vector<int> contact;
+    std::vector<double> compliance;
+    int clamped = 0;
+  };
+  /// Arrays reused from solve to solve (sizes change only when the network is rebuilt).
+  struct Workspace {
+    Coupling coupling;
+    Eigen::VectorXd force, current, image, residual, previous_image, previous_residual;
+    Eigen::MatrixXd delta_residual, delta_image, gram;
+  };
+  static void build_coupling(const ContactNetwork& network, double min_half_angle_sine,
+                             Coupling& coupling);
+
   NonlocalOptions options_;
+  mutable Workspace work_;
 };
 
 }  // namespace gcm::solver
