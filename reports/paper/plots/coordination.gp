@@ -1,0 +1,18 @@
+# Mechanical coordination number against relative density
+# Data: coordination.dat. Redraw in this directory with: gnuplot coordination.gp
+if (!exists("suffix")) suffix = ""
+set encoding utf8
+set terminal pngcairo size 900,650 enhanced font ",12"
+set output "coordination.png".suffix
+set title "Mechanical coordination number against relative density"
+set key top left box opaque
+set grid
+set xlabel "relative density ρ"
+set ylabel "Z̄ (bulk, rattlers included)"
+plot 'coordination.dat' index 0 using 1:2 with points pt 7 lc 1 title "Hertz, ν = 0.35 (jammed, fitted)", \
+     'coordination.dat' index 1 using 1:2 with points pt 6 lc 1 title "Hertz, ν = 0.35 (not jammed)", \
+     'coordination.dat' index 3 using 1:2 with lines lw 2 lc 1 title "fit: ρ_c = 0.6220, Z̄_c = 4.189, θ = 0.387"
+set terminal svg size 900,650 dynamic enhanced font ",12"
+set output "coordination.svg".suffix
+replot
+unset output
