@@ -99,6 +99,17 @@ TEST_P(CompactionThroughJamming, EveryStepConverges) {
       EXPECT_LE(report.equilibrium.residual, options.force_tolerance);
       EXPECT_NEAR(report.lower_punch_force / report.upper_punch_force, 1.0, 1e-6) << step;
     }
+    // FIRE freezes gNL between solves: the frame must be an equilibrium of gNL solved
+    // afresh (from 0, to the law's 1e-12) at its positions, not of a stale one. The
+    // re-solve moves the forces by about 1e-12 of themselves; 0.1 % of slack on the
+    // criterion is far above that and far below a stale gNL's error (1e-3 of the
+    // residual and more).
+    Packing at_frame = next.packing;
+    at_frame.materials = bed.materials;
+    EquilibriumState fresh(at_frame, next.die, *law, options);
+    ASSERT_TRUE(evaluate_state(fresh, *law).converged) << step;
+    EXPECT_LE(fresh.mechanics.max_net_force(), 1.001 * report.equilibrium.force_threshold)
+        << "step " << step;
     frame = std::move(next);
   }
   EXPECT_NEAR(frame.relative_density, 0.75, 1e-9);
