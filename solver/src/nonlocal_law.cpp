@@ -71,9 +71,8 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   nonlocal.resize(count, 0.0);
   NonlocalSummary summary;
   if (count == 0) return summary;
-  Workspace& work = work_;
-  build_coupling(network, options_.min_half_angle_sine, work.coupling);
-  const Coupling& coupling = work.coupling;
+  build_coupling(network, options_.min_half_angle_sine, work_.coupling);
+  const Coupling& coupling = work_.coupling;
   summary.clamped_angles = coupling.clamped;
   const double mean_radius = network.radius.mean();
   const double divergence_limit = options_.divergence_radii * mean_radius;
@@ -81,7 +80,7 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   const double stop =
       tolerance > options_.tolerance && std::isfinite(tolerance) ? tolerance : options_.tolerance;
 
-  Eigen::VectorXd& force = work.force;
+  Eigen::VectorXd& force = work_.force;
   force.resize(count);
   // T(gNL) = A P(g + gNL).
   auto apply = [&](const Eigen::VectorXd& g_nonlocal, Eigen::VectorXd& image) {
@@ -99,24 +98,24 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     }
   };
 
-  Eigen::VectorXd& current = work.current;
+  Eigen::VectorXd& current = work_.current;
   current = Eigen::Map<const Eigen::VectorXd>(nonlocal.data(), count);
-  Eigen::VectorXd &image = work.image, &residual = work.residual;
-  Eigen::VectorXd &previous_image = work.previous_image,
-                  &previous_residual = work.previous_residual;
+  Eigen::VectorXd &image = work_.image, &residual = work_.residual;
+  Eigen::VectorXd &previous_image = work_.previous_image,
+                  &previous_residual = work_.previous_residual;
   image.resize(count);
   residual.resize(count);
   previous_image.resize(count);
   previous_residual.resize(count);
   const int depth = options_.anderson_depth;
-  Eigen::MatrixXd &delta_residual = work.delta_residual, &delta_image = work.delta_image;
+  Eigen::MatrixXd &delta_residual = work_.delta_residual, &delta_image = work_.delta_image;
   delta_residual.resize(count, std::max(depth, 1));
   delta_image.resize(count, std::max(depth, 1));
   int history = 0;  // columns in use
   int next = 0;     // ring-buffer slot to write
   // Gram matrix of the delta_residual columns in use: only the row of the newest column
   // changes from one iteration to the next.
-  Eigen::MatrixXd& gram = work.gram;
+  Eigen::MatrixXd& gram = work_.gram;
   gram.resize(std::max(depth, 1), std::max(depth, 1));
   auto column_dot = [&](const double* a, const double* b) {
     return detail::deterministic_sum(count, [&](int k) { return a[k] * b[k]; });

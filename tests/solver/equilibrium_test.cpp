@@ -102,8 +102,8 @@ TEST_P(CompactionThroughJamming, EveryStepConverges) {
     // FIRE freezes gNL between solves: the frame must be an equilibrium of gNL solved
     // afresh (from 0, to the law's 1e-12) at its positions, not of a stale one. The
     // re-solve moves the forces by about 1e-12 of themselves; 0.1 % of slack on the
-    // criterion is far above that and far below a stale gNL's error (1e-3 of the
-    // residual and more).
+    // criterion is far above that and far below a stale gNL's error (without the solve
+    // after accepted Newton steps, steps 5-7 fail by 3-5 decades).
     Packing at_frame = next.packing;
     at_frame.materials = bed.materials;
     EquilibriumState fresh(at_frame, next.die, *law, options);
