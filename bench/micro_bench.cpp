@@ -93,6 +93,32 @@ void BM_ForceAndStiffness(benchmark::State& state) {
   state.counters["contacts"] = eq.mechanics.active_contacts;
 }
 
+// The two kernels of a FIRE iteration: the kinematics of every candidate contact
+// (ContactNetwork::update) and the forces without stiffness (Stiffness::none).
+void BM_KinematicsUpdate(benchmark::State& state) {
+  const Bed& bed = bed_of(static_cast<int>(state.range(0)));
+  const auto law = gcm::solver::make_contact_law("hertz");
+  gcm::solver::EquilibriumState eq(bed.packing, bed.die, *law, gcm::EquilibriumOptions{});
+  for (auto _ : state) {
+    eq.network.update(eq.positions, eq.die);
+    benchmark::DoNotOptimize(eq.network.gap.data());
+  }
+  report(state, bed);
+  state.counters["candidates"] = eq.network.size();
+}
+
+void BM_ForceEvaluation(benchmark::State& state) {
+  const Bed& bed = bed_of(static_cast<int>(state.range(0)));
+  const auto law = gcm::solver::make_contact_law("hertz");
+  gcm::solver::EquilibriumState eq(bed.packing, bed.die, *law, gcm::EquilibriumOptions{});
+  for (auto _ : state) {
+    gcm::solver::evaluate_mechanics(eq.network, eq.nonlocal, gcm::solver::Stiffness::none,
+                                    eq.mechanics);
+    benchmark::DoNotOptimize(eq.mechanics.energy);
+  }
+  report(state, bed);
+}
+
 void BM_HessianProduct(benchmark::State& state) {
   const Bed& bed = bed_of(static_cast<int>(state.range(0)));
   const auto law = gcm::solver::make_contact_law("hertz");
@@ -142,6 +168,8 @@ void BM_NewtonStep(benchmark::State& state) {
 
 #define GCM_SIZES Arg(10000)->Arg(40000)->Arg(160000)->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_NeighbourSearch)->GCM_SIZES;
+BENCHMARK(BM_KinematicsUpdate)->GCM_SIZES;
+BENCHMARK(BM_ForceEvaluation)->GCM_SIZES;
 BENCHMARK(BM_ForceAndStiffness)->GCM_SIZES;
 BENCHMARK(BM_HessianProduct)->GCM_SIZES;
 BENCHMARK(BM_NonlocalFixedPoint)->GCM_SIZES;

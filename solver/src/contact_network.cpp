@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "gcm/solver/hertz.hpp"
 #include "gcm/solver/neighbour_search.hpp"
@@ -130,13 +134,46 @@ bool ContactNetwork::needs_rebuild(const Eigen::Matrix3Xd& positions, const Die&
   return 2.0 * moved > skin_ || moved + punch_moved > skin_;
 }
 
+namespace {
+
+// The kinematics of pair contacts c and c + 1 at once, in the two lanes of SSE2: the
+// same operations in the same order as the scalar path below (the squared norm summed
+// left to right, as Eigen's norm() does), so the same bits, but the square root and the
+// three divisions, which bound this loop, go two at a time through the divider.
+#if defined(__SSE2__)
+void two_pairs(const double* x, const double* radius, const int* first, const int* second, int c,
+               Eigen::Vector3d* normal, double* distance, double* gap) {
+  const double* xi0 = x + 3 * static_cast<std::ptrdiff_t>(first[c]);
+  const double* xi1 = x + 3 * static_cast<std::ptrdiff_t>(first[c + 1]);
+  const double* xj0 = x + 3 * static_cast<std::ptrdiff_t>(second[c]);
+  const double* xj1 = x + 3 * static_cast<std::ptrdiff_t>(second[c + 1]);
+  const __m128d dx = _mm_sub_pd(_mm_set_pd(xi1[0], xi0[0]), _mm_set_pd(xj1[0], xj0[0]));
+  const __m128d dy = _mm_sub_pd(_mm_set_pd(xi1[1], xi0[1]), _mm_set_pd(xj1[1], xj0[1]));
+  const __m128d dz = _mm_sub_pd(_mm_set_pd(xi1[2], xi0[2]), _mm_set_pd(xj1[2], xj0[2]));
+  const __m128d squared =
+      _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+  const __m128d r = _mm_sqrt_pd(squared);
+  alignas(16) double nx[2], ny[2], nz[2], rr[2];
+  _mm_store_pd(nx, _mm_div_pd(dx, r));
+  _mm_store_pd(ny, _mm_div_pd(dy, r));
+  _mm_store_pd(nz, _mm_div_pd(dz, r));
+  _mm_store_pd(rr, r);
+  for (int lane = 0; lane < 2; ++lane) {
+    normal[c + lane] = Eigen::Vector3d(nx[lane], ny[lane], nz[lane]);
+    distance[c + lane] = rr[lane];
+    gap[c + lane] = radius[first[c + lane]] + radius[second[c + lane]] - rr[lane];
+  }
+}
+#endif
+
+}  // namespace
+
 void ContactNetwork::update(const Eigen::Matrix3Xd& positions, const Die& die) {
   const int contacts = size();
   normal.resize(contacts);
   distance.resize(contacts);
   gap.resize(contacts);
-#pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
-  for (int c = 0; c < contacts; ++c) {
+  auto one_contact = [&](int c) {
     const int i = first[c];
     const Eigen::Vector3d xi = positions.col(i);
     switch (second[c]) {
@@ -161,12 +198,28 @@ void ContactNetwork::update(const Eigen::Matrix3Xd& positions, const Die& die) {
       default: {
         const int j = second[c];
         const Eigen::Vector3d d = xi - positions.col(j);
-        const double r = d.norm();
+        const double r = std::sqrt((d.x() * d.x() + d.y() * d.y()) + d.z() * d.z());
         normal[c] = d / r;
         distance[c] = r;
         gap[c] = radius[i] + radius[j] - r;
       }
     }
+  };
+  // Fixed blocks of two contacts whatever the thread count; a block with a wall contact
+  // (a few per cent, at the start of a particle's list) takes the scalar path.
+  const int blocks = (contacts + 1) / 2;
+#pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
+  for (int block = 0; block < blocks; ++block) {
+    const int c = 2 * block;
+#if defined(__SSE2__)
+    if (c + 1 < contacts && second[c] >= 0 && second[c + 1] >= 0) {
+      two_pairs(positions.data(), radius.data(), first.data(), second.data(), c, normal.data(),
+                distance.data(), gap.data());
+      continue;
+    }
+#endif
+    one_contact(c);
+    if (c + 1 < contacts) one_contact(c + 1);
   }
 }
 
