@@ -9,8 +9,9 @@
 // position frame STEP has in run.json (or, when the run stopped before it, the one the
 // config's schedule gives; with --to-density, the one of relative density RHO, for
 // trying another schedule from the same frame), and prints the equilibrium summary:
-// Newton, CG, FIRE and fixed-point iterations, residual and seconds. --repeat K solves
-// it K times and prints the median time. --heartbeat S prints a line to stderr every S
+// Newton, CG, FIRE and fixed-point iterations, residual, seconds and a digest of the
+// result's bits (an A/B of two builds that should agree compares digests). --repeat K
+// solves it K times and prints the median time. --heartbeat S prints a line to stderr every S
 // seconds while a solve runs (a step at jamming can take an hour). Exit status 0 when
 // the step converged, 1 when not, 2 on bad input.
 #include <fmt/format.h>
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <string>
@@ -50,6 +52,23 @@ double parse_density(std::string_view text) {
         fmt::format("--to-density: expected a relative density in (0, 2], got '{}'", text));
   }
   return value;
+}
+
+// FNV-1a over the bits of the equilibrium positions, the contact forces and the punch
+// and wall forces: two builds or options that give the same digest gave the same bits.
+std::uint64_t digest(const gcm::Frame& frame, const gcm::solver::StepReport& report) {
+  std::uint64_t hash = 14695981039346656037ull;
+  auto add = [&](const double* values, std::size_t count) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(values);
+    for (std::size_t k = 0; k < count * sizeof(double); ++k) {
+      hash = (hash ^ bytes[k]) * 1099511628211ull;
+    }
+  };
+  add(frame.packing.positions.data(), static_cast<std::size_t>(frame.packing.positions.size()));
+  add(frame.contacts.force.data(), frame.contacts.force.size());
+  const double sums[] = {report.upper_punch_force, report.lower_punch_force, report.die_wall_force};
+  add(sums, 3);
+  return hash;
 }
 
 int run(int argc, char** argv) {
@@ -138,11 +157,11 @@ int run(int argc, char** argv) {
     fmt::print(
         "step {} rho {:.4f} -> {:.4f}: {} | substeps {} | Newton {} ({} rejected) CG {} | FIRE "
         "{} in {} phases | fixed point {} | rebuilds {} | linear {:.2f} s nonlocal {:.2f} s | "
-        "{:.2f} s\n",
+        "{:.2f} s | digest {:016x}\n",
         step, previous.relative_density, next.relative_density, to_string(s.termination),
         report.substeps, s.iterations, s.rejected_steps, s.linear_iterations,
         s.relaxation_iterations, s.relaxation_phases, s.nonlocal_iterations, s.neighbour_rebuilds,
-        s.seconds_linear, s.seconds_nonlocal, report.seconds);
+        s.seconds_linear, s.seconds_nonlocal, report.seconds, digest(next, report));
   }
   std::nth_element(seconds.begin(), seconds.begin() + repeat / 2, seconds.end());
   if (repeat > 1) fmt::print("median {:.3f} s over {} solves\n", seconds[repeat / 2], repeat);

@@ -98,6 +98,10 @@ void ContactNetwork::set_topology() {
     }
   }
 
+  first_offset.assign(count + 1, 0);
+  for (int c = 0; c < contacts; ++c) ++first_offset[first[c] + 1];
+  for (int p = 0; p < count; ++p) first_offset[p + 1] += first_offset[p];
+
   incidence_offset.assign(count + 1, 0);
   for (int c = 0; c < contacts; ++c) {
     ++incidence_offset[first[c] + 1];

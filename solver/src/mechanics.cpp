@@ -42,13 +42,19 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
   const int* const second = network.second.data();
   double* const force_out = mechanics.force.data();
   double* const slope_out = mechanics.slope.data();
-  const int chunks = (contacts + detail::kChunk - 1) / detail::kChunk;
+  // Chunks of kChunk particles, each summing the contacts whose first particle it holds
+  // (a contiguous range, in list order). Open candidates add exact zeros, so the sums are
+  // those of the closed contacts in a fixed order: the same bits whatever the skin and
+  // whenever the list was rebuilt (chunks of contacts would regroup them).
+  const int* const first_offset = network.first_offset.data();
+  const int chunks = (particles + detail::kChunk - 1) / detail::kChunk;
   std::vector<ChunkSums> partial(static_cast<std::size_t>(chunks));
 #pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
   for (int chunk = 0; chunk < chunks; ++chunk) {
     ChunkSums sums;
-    const int end = std::min(contacts, (chunk + 1) * detail::kChunk);
-    for (int c = chunk * detail::kChunk; c < end; ++c) {
+    const int begin = first_offset[chunk * detail::kChunk];
+    const int end = first_offset[std::min(particles, (chunk + 1) * detail::kChunk)];
+    for (int c = begin; c < end; ++c) {
       // No branch on open contacts here (about half the candidates, in no pattern a
       // predictor can learn): they add exact zeros, so the sums are the same bits.
       // std::max(0, x) is maxsd, and NaN gives 0.

@@ -241,6 +241,54 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
       << "max difference " << (results[0] - results[1]).cwiseAbs().maxCoeff();
 }
 
+// Under Hertz the skin is a performance knob only: every sum runs over the closed
+// contacts in an order that does not depend on the candidate list (open candidates add
+// exact zeros), so skins of 0.3 R and 0.8 R, which rebuild the list at other times,
+// give the same bits through jamming.
+TEST(Determinism, NeighbourSkinDoesNotChangeHertzBits) {
+  const double die_radius = 9.5 * kRadius;
+  const Packing bed = test::loose_lattice(12, die_radius, 2.15, 0.06, 0.35, 5);
+  const Die die = test::die_around(bed, die_radius);
+  const auto law = make_contact_law("hertz");
+  CompactionOptions compaction;
+  compaction.steps = 5;
+  compaction.final_relative_density = 0.72;
+  const std::vector<double> heights = punch_schedule(bed, die, compaction);
+  std::vector<Frame> results;
+  std::vector<StepReport> last_steps;
+  std::vector<int> rebuilds;
+  for (double skin : {0.3, 0.8}) {
+    EquilibriumOptions options;
+    options.neighbour_skin = skin;
+    Frame frame = initial_frame(bed, die, *law, options);
+    int rebuilt = 0;
+    for (int step = 1; step <= compaction.steps; ++step) {
+      Frame next;
+      StepReport report;
+      ASSERT_TRUE(compaction_step(frame, bed.materials, heights[step], *law, compaction, options,
+                                  next, report));
+      rebuilt += report.equilibrium.neighbour_rebuilds;
+      frame = std::move(next);
+      if (step == compaction.steps) last_steps.push_back(report);
+    }
+    results.push_back(std::move(frame));
+    rebuilds.push_back(rebuilt);
+  }
+  EXPECT_NE(rebuilds[0], rebuilds[1]);  // the lists did differ
+  EXPECT_TRUE(results[0].packing.positions == results[1].packing.positions)
+      << "max difference "
+      << (results[0].packing.positions - results[1].packing.positions).cwiseAbs().maxCoeff();
+  ASSERT_EQ(results[0].contacts.size(), results[1].contacts.size());
+  EXPECT_GT(results[0].contacts.size(), 0);
+  EXPECT_TRUE(results[0].contacts.force == results[1].contacts.force);
+  // The sums over contacts (in chunks) too.
+  EXPECT_EQ(last_steps[0].upper_punch_force, last_steps[1].upper_punch_force);
+  EXPECT_EQ(last_steps[0].lower_punch_force, last_steps[1].lower_punch_force);
+  EXPECT_EQ(last_steps[0].die_wall_force, last_steps[1].die_wall_force);
+  EXPECT_EQ(last_steps[0].equilibrium.mean_contact_force,
+            last_steps[1].equilibrium.mean_contact_force);
+}
+
 // At the jamming point a packing is marginal: Hertz FIRE creeps through rearrangements
 // for far longer than a fixed budget. 800 deposited spheres, 10 steps to rho 0.72: step 6
 // (rho 0.557 -> 0.583) leaves the harmonic surrogate jammed, and Hertz FIRE then needs

@@ -67,6 +67,8 @@ class ContactNetwork {
   std::vector<double> distance;         ///< pair: centre distance; die wall: r_i; punch: 0 (m)
   std::vector<double> gap;              ///< g, m (> 0 overlapping)
 
+  /// Contacts whose `first` is p: first_offset[p] .. first_offset[p + 1] (N + 1 entries).
+  std::vector<int> first_offset;
   // Incidence: contacts of particle p are incidence[incidence_offset[p] .. [p+1]).
   std::vector<int> incidence_offset;
   std::vector<int> incidence;
