@@ -387,6 +387,18 @@ FitResult fit_least_squares(const LeastSquaresProblem& problem,
   };
   if (status != GSL_SUCCESS) return callback_failure(status);
 
+  // Where a failed fit was heading: parameters running off (an exponent to 0 with an
+  // amplitude and an offset to +-infinity) mean the data do not have the model's shape,
+  // which the bare failure would not tell.
+  auto last_iterate = [&] {
+    std::string text = "; last iterate";
+    for (int free = 0; free < k; ++free) {
+      text += (free == 0 ? " " : ", ") + names[static_cast<std::size_t>(map.free_index(free))] +
+              " = " + sci(gsl_vector_get(w->x, static_cast<std::size_t>(free)));
+    }
+    return text;
+  };
+
   // Iterate with our own stopping rules: GSL's gradient test is absolute when chi2 < 2
   // and its step test alone can stop on a slow stretch far from the optimum.
   // A model that reproduces the data to round-off (synthetic, noise-free data) has a
@@ -422,7 +434,8 @@ FitResult fit_least_squares(const LeastSquaresProblem& problem,
       }
       return fail(FitStatus::no_convergence,
                   "no step lowers chi2 after " + std::to_string(iteration) +
-                      " iterations, away from a stationary point (cosine " + sci(cosine) + ")");
+                      " iterations, away from a stationary point (cosine " + sci(cosine) + ")" +
+                      last_iterate());
     }
     if (status != GSL_SUCCESS) return callback_failure(status);
     cosine = cosine_test(w->J, w->f);
@@ -441,7 +454,7 @@ FitResult fit_least_squares(const LeastSquaresProblem& problem,
   if (!converged) {
     return fail(FitStatus::no_convergence,
                 "max_iterations = " + std::to_string(options.max_iterations) +
-                    " reached (cosine test " + sci(cosine) + ")");
+                    " reached (cosine test " + sci(cosine) + ")" + last_iterate());
   }
 
   // The optimum: residuals and Jacobian recomputed at the final point.
