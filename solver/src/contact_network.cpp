@@ -128,11 +128,16 @@ void ContactNetwork::set_topology() {
 
 bool ContactNetwork::needs_rebuild(const Eigen::Matrix3Xd& positions, const Die& die) const {
   if (built_positions_.cols() != positions.cols() || die.radius != built_die_.radius) return true;
-  // Called at every FIRE iteration: a loop, not a temporary of 3N doubles.
-  double moved = 0.0;
-  for (Eigen::Index p = 0; p < positions.cols(); ++p) {
-    moved = std::max(moved, (positions.col(p) - built_positions_.col(p)).norm());
+  // Called at every FIRE iteration: a loop, not a temporary of 3N doubles, over squared
+  // moves with one square root at the end (the same value: the root is monotonic).
+  const int count = static_cast<int>(positions.cols());
+  double largest = 0.0;
+#pragma omp parallel for schedule(static) reduction(max \
+                                                    : largest) if (count >= detail::kParallelMin)
+  for (int p = 0; p < count; ++p) {
+    largest = std::max(largest, (positions.col(p) - built_positions_.col(p)).squaredNorm());
   }
+  const double moved = std::sqrt(largest);
   const double punch_moved = std::max(std::abs(die.z_lower - built_die_.z_lower),
                                       std::abs(die.z_upper - built_die_.z_upper));
   return 2.0 * moved > skin_ || moved + punch_moved > skin_;

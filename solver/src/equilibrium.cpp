@@ -198,6 +198,14 @@ bool cap_moves(Eigen::VectorXd& step, double cap) {
   return capped;
 }
 
+// Runs body(a) for every entry a of a vector of `size` unknowns, split over the threads:
+// each entry is its own operation, so the split does not change a bit.
+template <typename Body>
+void for_each_entry(Eigen::Index size, Body&& body) {
+#pragma omp parallel for schedule(static) if (size >= detail::kParallelMin)
+  for (Eigen::Index a = 0; a < size; ++a) body(a);
+}
+
 // Mechanics::particle_stiffness floored at 1e-3 of the mean over loaded particles: the
 // masses of the relaxation, three entries per particle. `raise` keeps the larger of the
 // old and the new mass (FIRE calls it at every iteration, so it works in place). O(N).
@@ -213,12 +221,10 @@ void local_stiffness(const Mechanics& mechanics, Eigen::VectorXd& mass, bool rai
   }
   const double floor = loaded > 0 ? 1e-3 * sum / loaded : 1.0;
   if (!raise) mass.resize(3 * k.size());
-  for (Eigen::Index p = 0; p < k.size(); ++p) {
-    const double stiffness = std::max(k[p], floor);
-    for (Eigen::Index a = 3 * p; a < 3 * p + 3; ++a) {
-      mass[a] = raise ? std::max(mass[a], stiffness) : stiffness;
-    }
-  }
+  for_each_entry(mass.size(), [&](Eigen::Index a) {
+    const double stiffness = std::max(k[a / 3], floor);
+    mass[a] = raise ? std::max(mass[a], stiffness) : stiffness;
+  });
 }
 
 // Brings the network to the state's positions, rebuilding (and carrying gNL) when needed.
@@ -406,7 +412,8 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     double dt = kStep, alpha = kAlpha;
     int positive = 0;
     Eigen::VectorXd velocity = Eigen::VectorXd::Zero(3 * particles);
-    auto x = [&]() { return Eigen::Map<Eigen::VectorXd>(state.positions.data(), 3 * particles); };
+    // The positions as one vector of 3N (the network never resizes them).
+    double* const position = state.positions.data();
     // A stop request ends the phase where it is; the Newton loop then reports it.
     while (budget > 0 && !stop_requested()) {
       --budget;
@@ -424,18 +431,25 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         local_stiffness(state.mechanics, mass);
         dt = std::max(0.5 * dt, kMinStep);
         alpha = kAlpha;
-        x() -= 0.5 * dt * velocity;
-        velocity.setZero();
+        const double back = 0.5 * dt;
+        for_each_entry(velocity.size(), [&](Eigen::Index a) {
+          position[a] -= back * velocity[a];
+          velocity[a] = 0.0;
+        });
       }
-      velocity += dt * force.cwiseQuotient(mass);
+      for_each_entry(velocity.size(),
+                     [&](Eigen::Index a) { velocity[a] += dt * (force[a] / mass[a]); });
       if (power >= 0.0) {
         const double force_norm = std::sqrt(detail::dot(force, force));
         if (force_norm > 0.0) {
-          velocity = (1.0 - alpha) * velocity +
-                     (alpha * std::sqrt(detail::dot(velocity, velocity)) / force_norm) * force;
+          const double keep = 1.0 - alpha;
+          const double mix = alpha * std::sqrt(detail::dot(velocity, velocity)) / force_norm;
+          for_each_entry(velocity.size(), [&](Eigen::Index a) {
+            velocity[a] = keep * velocity[a] + mix * force[a];
+          });
         }
       }
-      x() += dt * velocity;
+      for_each_entry(velocity.size(), [&](Eigen::Index a) { position[a] += dt * velocity[a]; });
       const int rebuilds_before = summary.neighbour_rebuilds;
       refresh_network(state, summary);
       if (surrogate) {

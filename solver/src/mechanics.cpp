@@ -1,6 +1,8 @@
 #include "gcm/solver/mechanics.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "gcm/solver/hertz.hpp"
 #include "reduction.hpp"
@@ -8,7 +10,22 @@
 namespace gcm::solver {
 
 double Mechanics::max_net_force() const {
-  return net_force.cols() == 0 ? 0.0 : net_force.colwise().norm().maxCoeff();
+  // The largest squared norm, then one square root: the same bits as the largest norm
+  // (the root is monotonic and correctly rounded) without a root per particle. A max is
+  // exact in any order, so the threads do not change it; NaN anywhere gives NaN.
+  const int particles = static_cast<int>(net_force.cols());
+  double largest = 0.0;
+  bool not_a_number = false;
+#pragma omp parallel for schedule(static) reduction(max        \
+                                                    : largest) \
+    reduction(||                                               \
+              : not_a_number) if (particles >= detail::kParallelMin)
+  for (int p = 0; p < particles; ++p) {
+    const double squared = net_force.col(p).squaredNorm();
+    not_a_number = not_a_number || std::isnan(squared);
+    largest = std::max(largest, squared);
+  }
+  return not_a_number ? std::numeric_limits<double>::quiet_NaN() : std::sqrt(largest);
 }
 
 namespace {
