@@ -412,7 +412,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     double dt = kStep, alpha = kAlpha;
     int positive = 0;
     Eigen::VectorXd velocity = Eigen::VectorXd::Zero(3 * particles);
-    // The positions as one vector of 3N (the network never resizes them).
+    // The positions as one vector of 3N entries (nothing resizes them during a phase).
     double* const position = state.positions.data();
     // A stop request ends the phase where it is; the Newton loop then reports it.
     while (budget > 0 && !stop_requested()) {
