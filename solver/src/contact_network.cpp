@@ -132,8 +132,8 @@ bool ContactNetwork::needs_rebuild(const Eigen::Matrix3Xd& positions, const Die&
   // moves with one square root at the end (the same value: the root is monotonic).
   const int count = static_cast<int>(positions.cols());
   double largest = 0.0;
-#pragma omp parallel for schedule(static) reduction(max \
-                                                    : largest) if (count >= detail::kParallelMin)
+  const bool parallel = count >= detail::kParallelMin;
+#pragma omp parallel for schedule(static) reduction(max : largest) if (parallel)
   for (int p = 0; p < count; ++p) {
     largest = std::max(largest, (positions.col(p) - built_positions_.col(p)).squaredNorm());
   }

@@ -16,10 +16,8 @@ double Mechanics::max_net_force() const {
   const int particles = static_cast<int>(net_force.cols());
   double largest = 0.0;
   bool not_a_number = false;
-#pragma omp parallel for schedule(static) reduction(max        \
-                                                    : largest) \
-    reduction(||                                               \
-              : not_a_number) if (particles >= detail::kParallelMin)
+  const bool parallel = particles >= detail::kParallelMin;
+#pragma omp parallel for reduction(max : largest) reduction(|| : not_a_number) if (parallel)
   for (int p = 0; p < particles; ++p) {
     const double squared = net_force.col(p).squaredNorm();
     not_a_number = not_a_number || std::isnan(squared);

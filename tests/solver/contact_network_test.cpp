@@ -1,6 +1,7 @@
 // The kinematics of the candidate contacts against their definition, bit for bit:
 // ContactNetwork::update takes pair contacts two at a time (SSE2), and that path must
-// give exactly what the scalar formula gives (DESIGN.md: determinism).
+// give exactly what the scalar formula gives (DESIGN.md: determinism). And the largest
+// net force, a reduction over squared norms, against the largest norm.
 #include "gcm/solver/contact_network.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 
 #include "fixtures.hpp"
+#include "gcm/solver/mechanics.hpp"
 
 namespace gcm::solver {
 namespace {
@@ -54,6 +56,19 @@ TEST(ContactNetwork, KinematicsAreTheDefinitionBitForBit) {
   // Both paths ran: blocks of two pairs, and blocks with a wall contact.
   EXPECT_GT(pairs, 100);
   EXPECT_GT(walls, 20);
+}
+
+// 5,000 particles: above the size where the reduction runs on the threads.
+TEST(Mechanics, MaxNetForceIsTheLargestNormAndNaNStaysNaN) {
+  Mechanics mechanics;
+  mechanics.net_force = Eigen::Matrix3Xd::Random(3, 5000);
+  mechanics.net_force.col(3210) = Eigen::Vector3d(3.0, -4.0, 12.0);  // norm 13, the rest <= sqrt 3
+  EXPECT_EQ(mechanics.max_net_force(), mechanics.net_force.colwise().norm().maxCoeff());
+  EXPECT_EQ(mechanics.max_net_force(), 13.0);
+  mechanics.net_force(1, 4999) = std::nan("");
+  EXPECT_TRUE(std::isnan(mechanics.max_net_force()));
+  mechanics.net_force.resize(3, 0);
+  EXPECT_EQ(mechanics.max_net_force(), 0.0);
 }
 
 }  // namespace
