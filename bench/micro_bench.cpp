@@ -80,17 +80,21 @@ void BM_NeighbourSearch(benchmark::State& state) {
   report(state, bed);
 }
 
-void BM_ForceAndStiffness(benchmark::State& state) {
+// Forces (and stiffness blocks unless `stiffness` is none) of the Hertz law on the bed.
+void time_forces(benchmark::State& state, gcm::solver::Stiffness stiffness) {
   const Bed& bed = bed_of(static_cast<int>(state.range(0)));
   const auto law = gcm::solver::make_contact_law("hertz");
   gcm::solver::EquilibriumState eq(bed.packing, bed.die, *law, gcm::EquilibriumOptions{});
   for (auto _ : state) {
-    gcm::solver::evaluate_mechanics(eq.network, eq.nonlocal, gcm::solver::Stiffness::convex,
-                                    eq.mechanics);
+    gcm::solver::evaluate_mechanics(eq.network, eq.nonlocal, stiffness, eq.mechanics);
     benchmark::DoNotOptimize(eq.mechanics.energy);
   }
   report(state, bed);
   state.counters["contacts"] = eq.mechanics.active_contacts;
+}
+
+void BM_ForceAndStiffness(benchmark::State& state) {
+  time_forces(state, gcm::solver::Stiffness::convex);
 }
 
 // The two kernels of a FIRE iteration: the kinematics of every candidate contact
@@ -108,15 +112,7 @@ void BM_KinematicsUpdate(benchmark::State& state) {
 }
 
 void BM_ForceEvaluation(benchmark::State& state) {
-  const Bed& bed = bed_of(static_cast<int>(state.range(0)));
-  const auto law = gcm::solver::make_contact_law("hertz");
-  gcm::solver::EquilibriumState eq(bed.packing, bed.die, *law, gcm::EquilibriumOptions{});
-  for (auto _ : state) {
-    gcm::solver::evaluate_mechanics(eq.network, eq.nonlocal, gcm::solver::Stiffness::none,
-                                    eq.mechanics);
-    benchmark::DoNotOptimize(eq.mechanics.energy);
-  }
-  report(state, bed);
+  time_forces(state, gcm::solver::Stiffness::none);
 }
 
 void BM_HessianProduct(benchmark::State& state) {

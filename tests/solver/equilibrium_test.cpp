@@ -212,6 +212,29 @@ TEST(Equilibrium, StopRequestInterruptsWithoutBisection) {
   EXPECT_TRUE(one_step_from_unloaded_bed(0.75, 50000).equilibrium.converged());
 }
 
+// Compacts `bed` through the schedule step by step; the last frame, with the rebuilds
+// summed over the steps and the last step's report.
+struct Compacted {
+  Frame frame;
+  int rebuilds = 0;
+  StepReport last_step;
+};
+Compacted compact(const Packing& bed, const Die& die, const ContactLaw& law,
+                  const CompactionOptions& compaction, const EquilibriumOptions& options) {
+  const std::vector<double> heights = punch_schedule(bed, die, compaction);
+  Compacted result;
+  result.frame = initial_frame(bed, die, law, options);
+  for (int step = 1; step <= compaction.steps; ++step) {
+    Frame next;
+    EXPECT_TRUE(compaction_step(result.frame, bed.materials, heights[step], law, compaction,
+                                options, next, result.last_step))
+        << "step " << step;
+    result.rebuilds += result.last_step.equilibrium.neighbour_rebuilds;
+    result.frame = std::move(next);
+  }
+  return result;
+}
+
 // Reductions are chunked in a fixed order: 1 and 2 threads give the same bits.
 TEST(Determinism, ThreadCountDoesNotChangeBits) {
   const double die_radius = 4.2 * kRadius;
@@ -221,20 +244,11 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
   CompactionOptions compaction;
   compaction.steps = 3;
   compaction.final_relative_density = 0.7;
-  const std::vector<double> heights = punch_schedule(bed, die, compaction);
   std::vector<Eigen::Matrix3Xd> results;
   for (int threads : {1, 2}) {
     EquilibriumOptions options;
     options.threads = threads;
-    Frame frame = initial_frame(bed, die, *law, options);
-    for (int step = 1; step <= compaction.steps; ++step) {
-      Frame next;
-      StepReport report;
-      ASSERT_TRUE(compaction_step(frame, bed.materials, heights[step], *law, compaction, options,
-                                  next, report));
-      frame = std::move(next);
-    }
-    results.push_back(frame.packing.positions);
+    results.push_back(compact(bed, die, *law, compaction, options).frame.packing.positions);
   }
   omp_set_num_threads(omp_get_num_procs());
   EXPECT_TRUE(results[0] == results[1])
@@ -253,40 +267,25 @@ TEST(Determinism, NeighbourSkinDoesNotChangeHertzBits) {
   CompactionOptions compaction;
   compaction.steps = 5;
   compaction.final_relative_density = 0.72;
-  const std::vector<double> heights = punch_schedule(bed, die, compaction);
-  std::vector<Frame> results;
-  std::vector<StepReport> last_steps;
-  std::vector<int> rebuilds;
+  std::vector<Compacted> results;
   for (double skin : {0.3, 0.8}) {
     EquilibriumOptions options;
     options.neighbour_skin = skin;
-    Frame frame = initial_frame(bed, die, *law, options);
-    int rebuilt = 0;
-    for (int step = 1; step <= compaction.steps; ++step) {
-      Frame next;
-      StepReport report;
-      ASSERT_TRUE(compaction_step(frame, bed.materials, heights[step], *law, compaction, options,
-                                  next, report));
-      rebuilt += report.equilibrium.neighbour_rebuilds;
-      frame = std::move(next);
-      if (step == compaction.steps) last_steps.push_back(report);
-    }
-    results.push_back(std::move(frame));
-    rebuilds.push_back(rebuilt);
+    results.push_back(compact(bed, die, *law, compaction, options));
   }
-  EXPECT_NE(rebuilds[0], rebuilds[1]);  // the lists did differ
-  EXPECT_TRUE(results[0].packing.positions == results[1].packing.positions)
-      << "max difference "
-      << (results[0].packing.positions - results[1].packing.positions).cwiseAbs().maxCoeff();
-  ASSERT_EQ(results[0].contacts.size(), results[1].contacts.size());
-  EXPECT_GT(results[0].contacts.size(), 0);
-  EXPECT_TRUE(results[0].contacts.force == results[1].contacts.force);
+  EXPECT_NE(results[0].rebuilds, results[1].rebuilds);  // the lists did differ
+  const Frame &a = results[0].frame, &b = results[1].frame;
+  EXPECT_TRUE(a.packing.positions == b.packing.positions)
+      << "max difference " << (a.packing.positions - b.packing.positions).cwiseAbs().maxCoeff();
+  ASSERT_EQ(a.contacts.size(), b.contacts.size());
+  EXPECT_GT(a.contacts.size(), 0);
+  EXPECT_TRUE(a.contacts.force == b.contacts.force);
   // The sums over contacts (in chunks) too.
-  EXPECT_EQ(last_steps[0].upper_punch_force, last_steps[1].upper_punch_force);
-  EXPECT_EQ(last_steps[0].lower_punch_force, last_steps[1].lower_punch_force);
-  EXPECT_EQ(last_steps[0].die_wall_force, last_steps[1].die_wall_force);
-  EXPECT_EQ(last_steps[0].equilibrium.mean_contact_force,
-            last_steps[1].equilibrium.mean_contact_force);
+  const StepReport &last_a = results[0].last_step, &last_b = results[1].last_step;
+  EXPECT_EQ(last_a.upper_punch_force, last_b.upper_punch_force);
+  EXPECT_EQ(last_a.lower_punch_force, last_b.lower_punch_force);
+  EXPECT_EQ(last_a.die_wall_force, last_b.die_wall_force);
+  EXPECT_EQ(last_a.equilibrium.mean_contact_force, last_b.equilibrium.mean_contact_force);
 }
 
 // At the jamming point a packing is marginal: Hertz FIRE creeps through rearrangements
