@@ -9,8 +9,9 @@
 #   scripts/reproduce-paper.sh [--runs DIR] [--threads N] [--build DIR] [--out DIR]
 #                              [--skip-jamming] [--no-simulate] [--no-plots]
 #
-# COST: HOURS PER RUN. With --skip-jamming the Hertz nu = 0.35 run took 2.75 hours of frame
-# seconds (bench/RESULTS.md, round 12); the uniform schedule is not measured whole.
+# COST: HOURS PER RUN. With --skip-jamming the Hertz runs took 2.75 hours (nu = 0.35) and
+# 3.1 hours (nu = 0.45) of frame seconds (bench/RESULTS.md, rounds 12-13); the uniform
+# schedule is not measured whole.
 # Measured on the 2-core development machine:
 # steps 1-39 of the Hertz nu = 0.35 run take 6 minutes and step 40 (rho 0.622, where the
 # bed unjams on the harmonic surrogate) 18 minutes; the steps after it, where the bed

@@ -2,18 +2,23 @@
 # Data: pressure.dat. Redraw in this directory with: gnuplot pressure.gp
 if (!exists("suffix")) suffix = ""
 set encoding utf8
-set terminal pngcairo size 900,650 enhanced font ",12"
+set terminal pngcairo size 1750,650 enhanced font ",12"
 set output "pressure.png".suffix
 set title "Punch (solid) and die-wall (dashed) pressure against relative density"
 set key top left box opaque
 set grid
 set xlabel "relative density ρ"
 set ylabel "pressure (MPa)"
+set key outside right top box
 plot 'pressure.dat' index 0 using 1:2 with points pt 7 lc 1 title "punch, Hertz, ν = 0.35", \
      'pressure.dat' index 1 using 1:2 with points pt 6 lc 1 title "wall, Hertz, ν = 0.35", \
      'pressure.dat' index 2 using 1:2 with lines lw 2 dt 1 lc 1 title "fit: K_H = 1819 MPa, β_H = 1.827", \
-     'pressure.dat' index 3 using 1:2 with lines lw 2 dt 2 lc 1 title "fit: K_H = 1595 MPa, β_H = 1.818"
-set terminal svg size 900,650 dynamic enhanced font ",12"
+     'pressure.dat' index 3 using 1:2 with lines lw 2 dt 2 lc 1 title "fit: K_H = 1595 MPa, β_H = 1.818", \
+     'pressure.dat' index 4 using 1:2 with points pt 7 lc 2 title "punch, Hertz, ν = 0.45", \
+     'pressure.dat' index 5 using 1:2 with points pt 6 lc 2 title "wall, Hertz, ν = 0.45", \
+     'pressure.dat' index 6 using 1:2 with lines lw 2 dt 1 lc 2 title "fit: K_H = 2022 MPa, β_H = 1.837", \
+     'pressure.dat' index 7 using 1:2 with lines lw 2 dt 2 lc 2 title "fit: K_H = 1767 MPa, β_H = 1.827"
+set terminal svg size 1750,650 dynamic enhanced font ",12"
 set output "pressure.svg".suffix
 replot
 unset output
