@@ -23,7 +23,8 @@
 # 1-41 alone take 2.5 hours, so a Hertz run takes many hours and, on a machine that does
 # not outlast a working session, more than one session (--resume below). The nonlocal
 # runs cost more: a relaxation iteration at 40,000 spheres is 2-4 Hertz ones (round 12).
-# Start it in the background (nohup, tmux) and expect the four runs to take a long time. --skip-jamming runs data/configs/paper-NAME-skip.json instead:
+# Start it in the background (nohup, tmux) and expect the four runs to take a long time.
+# --skip-jamming runs data/configs/paper-NAME-skip.json instead:
 # the same runs with the jamming window (rho 0.6225-0.6415, steps 41-46) crossed in one
 # step (compaction.skip), which took 81,604 relaxation iterations (14 minutes on one
 # core) where steps 41-42 of the uniform schedule take 1.6 million (README, "Reproducing
