@@ -198,12 +198,12 @@ bool cap_moves(Eigen::VectorXd& step, double cap) {
   return capped;
 }
 
-// Runs body(a) for every entry a of a vector of `size` unknowns, split over the threads:
-// each entry is its own operation, so the split does not change a bit.
+// Runs body(i) for every i in [0, count), split over the threads: each i is its own
+// operation (an entry of a vector, a particle), so the split does not change a bit.
 template <typename Body>
-void for_each_entry(Eigen::Index size, Body&& body) {
-#pragma omp parallel for schedule(static) if (size >= detail::kParallelMin)
-  for (Eigen::Index a = 0; a < size; ++a) body(a);
+void for_each_index(Eigen::Index count, Body&& body) {
+#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+  for (Eigen::Index i = 0; i < count; ++i) body(i);
 }
 
 // Mechanics::particle_stiffness floored at 1e-3 of the mean over loaded particles: the
@@ -221,9 +221,11 @@ void local_stiffness(const Mechanics& mechanics, Eigen::VectorXd& mass, bool rai
   }
   const double floor = loaded > 0 ? 1e-3 * sum / loaded : 1.0;
   if (!raise) mass.resize(3 * k.size());
-  for_each_entry(mass.size(), [&](Eigen::Index a) {
-    const double stiffness = std::max(k[a / 3], floor);
-    mass[a] = raise ? std::max(mass[a], stiffness) : stiffness;
+  for_each_index(k.size(), [&](Eigen::Index p) {
+    const double stiffness = std::max(k[p], floor);
+    for (Eigen::Index a = 3 * p; a < 3 * p + 3; ++a) {
+      mass[a] = raise ? std::max(mass[a], stiffness) : stiffness;
+    }
   });
 }
 
@@ -432,24 +434,24 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         dt = std::max(0.5 * dt, kMinStep);
         alpha = kAlpha;
         const double back = 0.5 * dt;
-        for_each_entry(velocity.size(), [&](Eigen::Index a) {
+        for_each_index(velocity.size(), [&](Eigen::Index a) {
           position[a] -= back * velocity[a];
           velocity[a] = 0.0;
         });
       }
-      for_each_entry(velocity.size(),
+      for_each_index(velocity.size(),
                      [&](Eigen::Index a) { velocity[a] += dt * (force[a] / mass[a]); });
       if (power >= 0.0) {
         const double force_norm = std::sqrt(detail::dot(force, force));
         if (force_norm > 0.0) {
           const double keep = 1.0 - alpha;
           const double mix = alpha * std::sqrt(detail::dot(velocity, velocity)) / force_norm;
-          for_each_entry(velocity.size(), [&](Eigen::Index a) {
+          for_each_index(velocity.size(), [&](Eigen::Index a) {
             velocity[a] = keep * velocity[a] + mix * force[a];
           });
         }
       }
-      for_each_entry(velocity.size(), [&](Eigen::Index a) { position[a] += dt * velocity[a]; });
+      for_each_index(velocity.size(), [&](Eigen::Index a) { position[a] += dt * velocity[a]; });
       const int rebuilds_before = summary.neighbour_rebuilds;
       refresh_network(state, summary);
       if (surrogate) {
