@@ -9,6 +9,7 @@ gcm_add_module(solver
     src/mechanics.cpp
     src/neighbour_search.cpp
     src/nonlocal_law.cpp
+    src/nonlocal_tangent.cpp
     src/stop_request.cpp
   PUBLIC_DEPS gcm::core
   PRIVATE_DEPS fmt::fmt OpenMP::OpenMP_CXX)

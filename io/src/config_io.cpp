@@ -301,7 +301,7 @@ void read_solver(const ObjectReader& top, EquilibriumOptions& solver) {
       *value, top.path_of("solver"),
       {"force_tolerance", "absolute_force_floor", "max_iterations", "linear_tolerance",
        "max_linear_iterations", "trust_radius", "neighbour_skin", "relaxation_iterations",
-       "relaxation_target", "threads"});
+       "relaxation_target", "coupled_tangent", "threads"});
   reader.read("force_tolerance", solver.force_tolerance);
   reader.read("absolute_force_floor", solver.absolute_force_floor);
   reader.read("max_iterations", solver.max_iterations);
@@ -311,6 +311,7 @@ void read_solver(const ObjectReader& top, EquilibriumOptions& solver) {
   reader.read("neighbour_skin", solver.neighbour_skin);
   reader.read("relaxation_iterations", solver.relaxation_iterations);
   reader.read("relaxation_target", solver.relaxation_target);
+  reader.read("coupled_tangent", solver.coupled_tangent);
   reader.read("threads", solver.threads);
   reader.check(solver.validate());
 }
@@ -472,6 +473,7 @@ OrderedJson config_to_json_value(const SimulationConfig& config) {
   solver_json["neighbour_skin"] = solver.neighbour_skin;
   solver_json["relaxation_iterations"] = solver.relaxation_iterations;
   solver_json["relaxation_target"] = solver.relaxation_target;
+  solver_json["coupled_tangent"] = solver.coupled_tangent;
   solver_json["threads"] = solver.threads;
 
   OrderedJson output;

@@ -67,6 +67,8 @@ void accumulate(EquilibriumSummary& total, const EquilibriumSummary& part) {
   total.rejected_steps += sum.rejected_steps;
   total.linear_iterations += sum.linear_iterations;
   total.nonlocal_iterations += sum.nonlocal_iterations;
+  total.tangent_iterations += sum.tangent_iterations;
+  total.tangent_failures += sum.tangent_failures;
   total.neighbour_rebuilds += sum.neighbour_rebuilds;
   total.relaxation_phases += sum.relaxation_phases;
   total.relaxation_iterations += sum.relaxation_iterations;

@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "gcm/solver/nonlocal_tangent.hpp"
 #include "gcm/solver/stop_request.hpp"
+#include "gmres.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
@@ -79,6 +81,19 @@ constexpr int kMostFrozen = 32;
 // example bed at rho 0.63), because the geometric term softens their low modes.
 constexpr Stiffness kModel = Stiffness::backbone;
 
+// The exact nonlocal Jacobian (dgNL/dx with the change of the compliance with the
+// angles, nonlocal_tangent.hpp) is used below this relative residual; above it, where
+// the trust region caps the steps anyway, the frozen model's truncated CG is cheaper:
+// on a step of the 800-sphere reference run (rho 0.70 -> 0.74) GMRES took 500-2,750
+// iterations per capped step at residuals about 1, and 33-76 per step once below 1e-4,
+// where it converged quadratically (residual 7e-6, 3e-9, 2e-12) while the frozen model
+// stalled (30 Newton steps, 6 FIRE phases).
+constexpr double kCoupledBelow = 0.1;
+
+// Krylov vectors GMRES keeps before it restarts (memory: that many 3N vectors, 190 MB
+// at 40,000 spheres); 40 stagnated for minutes on a 40,000-sphere step.
+constexpr int kGmresRestart = 200;
+
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -138,8 +153,9 @@ struct CgResult {
 // Cauchy point; following an unstable mode instead (a particle sliding off a single
 // contact) mostly walks particles into their neighbours. Negative curvature at the
 // first iteration leaves the preconditioned gradient, a descent direction to be
-// scaled by the caller.
-CgResult truncated_cg(const ContactNetwork& network, const Mechanics& mechanics,
+// scaled by the caller. `product(v, y)` sets y = H v (the frozen or the coupled model).
+template <typename Product>
+CgResult truncated_cg(const ContactNetwork& network, const Mechanics& mechanics, Product&& product,
                       const Eigen::VectorXd& rhs, double relative_tolerance, int max_iterations) {
   const auto preconditioner = block_jacobi(network, mechanics);
   CgResult result;
@@ -152,7 +168,7 @@ CgResult truncated_cg(const ContactNetwork& network, const Mechanics& mechanics,
   const double target = relative_tolerance * std::sqrt(detail::dot(rhs, rhs));
   for (int k = 0; k < max_iterations; ++k) {
     result.iterations = k + 1;
-    apply_hessian(network, mechanics, p, hp);
+    product(p, hp);
     const double curvature = detail::dot(p, hp);
     if (curvature <= 0.0) {
       if (k == 0) {
@@ -283,10 +299,10 @@ std::string to_string(Termination termination) {
 
 std::string EquilibriumSummary::brief_report() const {
   return fmt::format(
-      "{}: {} Newton ({} rejected), {} CG, {} fixed-point iterations, residual "
-      "{:.3e} (from {:.3e}), {:.3f} s",
-      to_string(termination), iterations, rejected_steps, linear_iterations, nonlocal_iterations,
-      residual, initial_residual, seconds);
+      "{}: {} Newton ({} rejected), {} CG ({} coupled-model inner), {} fixed-point "
+      "iterations, residual {:.3e} (from {:.3e}), {:.3f} s",
+      to_string(termination), iterations, rejected_steps, linear_iterations, tangent_iterations,
+      nonlocal_iterations, residual, initial_residual, seconds);
 }
 
 EquilibriumState::EquilibriumState(const Packing& packing, const Die& die_, const ContactLaw& law,
@@ -552,6 +568,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   }
 
   Mechanics trial;
+  NonlocalTangent tangent;
   Eigen::Matrix3Xd trial_positions;
   Eigen::VectorXd hs;
   std::vector<double> nonlocal_before;
@@ -600,8 +617,45 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     const double forcing =
         std::min(options.linear_tolerance, std::sqrt(summary.max_net_force / initial_force));
     const auto t0 = Clock::now();
-    const CgResult cg = truncated_cg(state.network, state.mechanics, force,
-                                     std::max(forcing, 1e-12), options.max_linear_iterations);
+    // The coupled model where the law has one and its linearised fixed point is stable;
+    // where it is not (I - S indefinite), this step falls back to frozen gNL.
+    tangent.options.with_angles = true;
+    bool coupled = options.coupled_tangent && summary.residual < kCoupledBelow &&
+                   tangent.build(state.network, state.mechanics, law);
+    const int failures_before = summary.tangent_failures;
+    auto product = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) {
+      if (coupled) {
+        const NonlocalTangent::Summary inner = tangent.apply(state.network, state.mechanics, v, y);
+        summary.tangent_iterations += inner.iterations;
+        if (inner.ok) return;
+        coupled = false;
+        ++summary.tangent_failures;
+      }
+      apply_hessian(state.network, state.mechanics, v, y);
+    };
+    CgResult cg;
+    if (coupled) {
+      // The exact Jacobian is not symmetric: GMRES, block-Jacobi preconditioned.
+      const auto preconditioner = block_jacobi(state.network, state.mechanics);
+      auto precondition = [&](const Eigen::VectorXd& v, Eigen::VectorXd& z) {
+        apply_blocks(preconditioner, v, z);
+      };
+      detail::GmresResult krylov =
+          detail::gmres(product, precondition, force, std::max(forcing, 1e-12),
+                        options.max_linear_iterations, kGmresRestart);
+      cg.step = std::move(krylov.solution);
+      cg.iterations = krylov.iterations;
+      cg.converged = krylov.converged;
+    } else {
+      cg = truncated_cg(state.network, state.mechanics, product, force, std::max(forcing, 1e-12),
+                        options.max_linear_iterations);
+    }
+    if (summary.tangent_failures > failures_before) {
+      // A failure inside the CG mixed the two models: solve again with the frozen one.
+      summary.linear_iterations += cg.iterations;
+      cg = truncated_cg(state.network, state.mechanics, product, force, std::max(forcing, 1e-12),
+                        options.max_linear_iterations);
+    }
     summary.seconds_linear += seconds_since(t0);
     summary.linear_iterations += cg.iterations;
 
@@ -623,29 +677,37 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     } else {
       capped = cap_moves(step, trust);
     }
-    apply_hessian(state.network, state.mechanics, step, hs);
+    product(step, hs);
     double predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
     if (capped && !(predicted > 0.0) && unscaled_move > 0.0) {
       scale_to_trust();
-      apply_hessian(state.network, state.mechanics, step, hs);
+      product(step, hs);
       predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
     }
     const double move = largest_move(step);
 
-    // Trial point at frozen gNL.
+    // Trial point: at frozen gNL for the staggered model, at gNL solved there for the
+    // coupled one (its model predicts the forces with gNL following).
     trial_positions = state.positions;
     Eigen::Map<Eigen::VectorXd>(trial_positions.data(), trial_positions.size()) += step;
     std::swap(state.positions, trial_positions);
     refresh_network(state, summary);
+    bool trial_solved = true;
+    if (coupled) {
+      nonlocal_before = state.nonlocal;
+      trial_solved = solve_nonlocal().converged;
+    }
     evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, trial);
     const double energy_now = state.mechanics.energy;
     double actual = energy_now - trial.energy;
     // Near convergence the energy difference drowns in round-off: use the
     // trapezoidal work of the forces along the step instead (exact for quadratics).
-    if (std::abs(predicted) < 1e-10 * std::abs(energy_now)) {
+    // The coupled model always does: with gNL following the positions the frozen
+    // energy is no merit function, and the law's forces derive from none.
+    if (coupled || std::abs(predicted) < 1e-10 * std::abs(energy_now)) {
       actual = 0.5 * (detail::dot(force, step) + detail::dot(flat(trial.net_force), step));
     }
-    const double ratio = predicted > 0.0 ? actual / predicted : -1.0;
+    const double ratio = predicted > 0.0 && trial_solved ? actual / predicted : -1.0;
 
     if (ratio < 0.25) {
       trust = 0.25 * move;
@@ -653,7 +715,16 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       trust = std::min(2.0 * trust, max_trust);
     }
     bool accepted = ratio > 1e-4 && std::isfinite(trial.energy);
-    if (accepted) {
+    if (accepted && coupled) {
+      std::swap(state.mechanics, trial);
+      evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+      stalled = capped ? stalled + 1 : 0;
+      measure();
+    } else if (coupled) {
+      // Back to the gNL of the restored positions (the refresh below carries it over a
+      // rebuild of the network).
+      state.nonlocal.swap(nonlocal_before);
+    } else if (accepted) {
       const double force_before = std::sqrt(detail::dot(force, force));
       const double force_trial =
           std::sqrt(detail::dot(flat(trial.net_force), flat(trial.net_force)));

@@ -17,8 +17,8 @@ namespace gcm::solver {
 // a solve, so A is built once per call; C_p(c,k) = C_p(k,c), so each pair of contacts at a
 // particle is computed once and written into both rows (half the square roots and
 // divisions; the build was 40 % of a nonlocal run's time at one build per FIRE iteration).
-void NonlocalLaw::build_coupling(const ContactNetwork& network, double min_half_angle_sine,
-                                 Coupling& coupling) {
+void NonlocalLaw::build_compliance(const ContactNetwork& network, Compliance& coupling) const {
+  const double min_half_angle_sine = options_.min_half_angle_sine;
   const int count = network.size();
   const int particles = network.particle_count();
   auto others = [&](int p) { return static_cast<int>(network.contacts_of(p).size()) - 1; };
@@ -33,7 +33,7 @@ void NonlocalLaw::build_coupling(const ContactNetwork& network, double min_half_
     return coupling.offset[c] + (p == network.first[c] ? 0 : others(network.first[c]));
   };
   coupling.contact.resize(coupling.offset[count]);
-  coupling.compliance.resize(coupling.offset[count]);
+  coupling.value.resize(coupling.offset[count]);
   int clamped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : clamped) if (count >= detail::kParallelMin)
   for (int p = 0; p < particles; ++p) {
@@ -56,13 +56,14 @@ void NonlocalLaw::build_coupling(const ContactNetwork& network, double min_half_
         const int in_c = row_c + b - 1;
         const int in_k = segment(k, p) + a;
         coupling.contact[in_c] = k;
-        coupling.compliance[in_c] = value;
+        coupling.value[in_c] = value;
         coupling.contact[in_k] = c;
-        coupling.compliance[in_k] = value;
+        coupling.value[in_k] = value;
       }
     }
   }
   coupling.clamped = clamped;
+  coupling.min_half_angle_sine = min_half_angle_sine;
 }
 
 NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
@@ -71,8 +72,8 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   nonlocal.resize(count, 0.0);
   NonlocalSummary summary;
   if (count == 0) return summary;
-  build_coupling(network, options_.min_half_angle_sine, work_.coupling);
-  const Coupling& coupling = work_.coupling;
+  build_compliance(network, work_.coupling);
+  const Compliance& coupling = work_.coupling;
   summary.clamped_angles = coupling.clamped;
   const double mean_radius = network.radius.mean();
   const double divergence_limit = options_.divergence_radii * mean_radius;
@@ -92,7 +93,7 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     for (int c = 0; c < count; ++c) {
       double sum = 0.0;
       for (int e = coupling.offset[c]; e < coupling.offset[c + 1]; ++e) {
-        sum += coupling.compliance[e] * force[coupling.contact[e]];
+        sum += coupling.value[e] * force[coupling.contact[e]];
       }
       image[c] = sum;
     }

@@ -69,6 +69,7 @@ INSTANTIATE_TEST_SUITE_P(
 struct BedCase {
   const char* law;
   double nu;
+  bool coupled = false;  // EquilibriumOptions::coupled_tangent
 };
 
 class CompactionThroughJamming : public ::testing::TestWithParam<BedCase> {};
@@ -82,7 +83,8 @@ TEST_P(CompactionThroughJamming, EveryStepConverges) {
   const Packing bed = test::loose_lattice(6, die_radius, 2.15, 0.06, row.nu, 7);
   const Die die = test::die_around(bed, die_radius);
   const auto law = make_contact_law(row.law);
-  const EquilibriumOptions options;
+  EquilibriumOptions options;
+  options.coupled_tangent = row.coupled;
   CompactionOptions compaction;
   compaction.steps = 8;
   compaction.final_relative_density = 0.75;
@@ -118,10 +120,13 @@ TEST_P(CompactionThroughJamming, EveryStepConverges) {
 
 INSTANTIATE_TEST_SUITE_P(BothLaws, CompactionThroughJamming,
                          ::testing::Values(BedCase{"hertz", 0.35}, BedCase{"nonlocal", 0.35},
-                                           BedCase{"nonlocal", 0.45}),
+                                           BedCase{"nonlocal", 0.45},
+                                           BedCase{"nonlocal", 0.35, true},
+                                           BedCase{"nonlocal", 0.45, true}),
                          [](const auto& row) {
                            return std::string(row.param.law) +
-                                  (row.param.nu < 0.4 ? "_nu035" : "_nu045");
+                                  (row.param.nu < 0.4 ? "_nu035" : "_nu045") +
+                                  (row.param.coupled ? "_coupled" : "");
                          });
 
 // Without FIRE (budget 0) Newton cannot take a loose bed to rho = 0.75 in one step: the
@@ -244,15 +249,18 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
   CompactionOptions compaction;
   compaction.steps = 3;
   compaction.final_relative_density = 0.7;
-  std::vector<Eigen::Matrix3Xd> results;
-  for (int threads : {1, 2}) {
-    EquilibriumOptions options;
-    options.threads = threads;
-    results.push_back(compact(bed, die, *law, compaction, options).frame.packing.positions);
+  for (bool coupled : {false, true}) {
+    std::vector<Eigen::Matrix3Xd> results;
+    for (int threads : {1, 2}) {
+      EquilibriumOptions options;
+      options.threads = threads;
+      options.coupled_tangent = coupled;
+      results.push_back(compact(bed, die, *law, compaction, options).frame.packing.positions);
+    }
+    omp_set_num_threads(omp_get_num_procs());
+    EXPECT_TRUE(results[0] == results[1]) << "coupled " << coupled << ": max difference "
+                                          << (results[0] - results[1]).cwiseAbs().maxCoeff();
   }
-  omp_set_num_threads(omp_get_num_procs());
-  EXPECT_TRUE(results[0] == results[1])
-      << "max difference " << (results[0] - results[1]).cwiseAbs().maxCoeff();
 }
 
 // Under Hertz the skin is a performance knob only: every sum runs over the closed

@@ -62,6 +62,13 @@ struct EquilibriumOptions {
   int relaxation_iterations = 50000;
   /// FIRE hands back to Newton when max |net force| <= this x mean contact force. (0, 1)
   double relaxation_target = 1e-4;
+  /// Under a nonlocal law, Newton's model near equilibrium is the exact Jacobian with
+  /// dgNL/dx (gcm/solver/nonlocal_tangent.hpp), solved by GMRES, instead of holding gNL
+  /// frozen over the step (the paper's staggered scheme). No effect under Hertz. Off by
+  /// default: it cuts Newton steps 3x on the 800-sphere reference runs but not their
+  /// time, and at 40,000 spheres GMRES stepped along the soft modes (bench/RESULTS.md,
+  /// round 14).
+  bool coupled_tangent = false;
   /// Worker threads; 0 means all cores. [0, 1024]
   int threads = 0;
 

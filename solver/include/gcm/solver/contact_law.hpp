@@ -22,6 +22,18 @@ struct NonlocalSummary {
   std::string message;     ///< why it did not converge
 };
 
+/// The linear map gNL = A P of a nonlocal law at fixed positions, over the candidate
+/// contacts of a network: row c lists (contact[e], value[e]) for e in
+/// offset[c] .. offset[c + 1], A(c, k) in m/N. A is symmetric (PHYSICS.md section 3).
+/// Empty (offset empty) for a local law.
+struct Compliance {
+  std::vector<int> offset;
+  std::vector<int> contact;
+  std::vector<double> value;
+  int clamped = 0;                   ///< couplings whose sin(theta/2) was clamped
+  double min_half_angle_sine = 0.0;  ///< the clamp: below it C no longer changes with s
+};
+
 class ContactLaw {
  public:
   virtual ~ContactLaw() = default;
@@ -38,6 +50,12 @@ class ContactLaw {
   virtual NonlocalSummary solve_nonlocal(const ContactNetwork& network,
                                          std::vector<double>& nonlocal,
                                          double tolerance = 0.0) const = 0;
+  /// The law's A at the network's current kinematics; a local law (Hertz) leaves it
+  /// empty. O(sum_p Z_p^2).
+  virtual void build_compliance(const ContactNetwork& network, Compliance& compliance) const {
+    (void)network;
+    compliance = {};
+  }
 };
 
 /// One row of the registry: a name and a factory.

@@ -30,13 +30,15 @@ std::string to_string(Termination termination);
 /// What a solve did and how well (returned by every solve; nothing hides in state).
 struct EquilibriumSummary {
   Termination termination = Termination::max_iterations;
-  std::string message;              ///< human-readable reason
-  int iterations = 0;               ///< accepted + rejected Newton steps
-  int rejected_steps = 0;           ///< trust-region rejections
-  int linear_iterations = 0;        ///< conjugate-gradient iterations, all steps
-  int nonlocal_iterations = 0;      ///< fixed-point iterations, all calls
-  int neighbour_rebuilds = 0;       ///< candidate-list rebuilds
-  int relaxation_phases = 0;        ///< FIRE phases started after Newton stalled
+  std::string message;          ///< human-readable reason
+  int iterations = 0;           ///< accepted + rejected Newton steps
+  int rejected_steps = 0;       ///< trust-region rejections
+  int linear_iterations = 0;    ///< conjugate-gradient iterations, all steps
+  int nonlocal_iterations = 0;  ///< fixed-point iterations, all calls
+  int tangent_iterations = 0;   ///< inner CG iterations of the coupled model (nonlocal_tangent.hpp)
+  int tangent_failures = 0;     ///< Newton steps that fell back to frozen gNL (I - S indefinite)
+  int neighbour_rebuilds = 0;   ///< candidate-list rebuilds
+  int relaxation_phases = 0;    ///< FIRE phases started after Newton stalled
   int relaxation_iterations = 0;    ///< FIRE iterations, all phases
   double initial_residual = 0.0;    ///< max |net force| / mean P at the start
   double residual = 0.0;            ///< max |net force| / mean P at the end (inf if no contact)

@@ -54,4 +54,11 @@ inline double nonlocal_compliance(const Material& material, double radius, doubl
   return (1.0 + nu) * bracket / (4.0 * std::numbers::pi * material.young_modulus * radius * s);
 }
 
+/// dC/ds of nonlocal_compliance, m/N: (1+nu) [2(1-nu) / s^2 + 7 - 8nu] / (4 pi E R), > 0.
+inline double nonlocal_compliance_slope(const Material& material, double radius, double s) {
+  const double nu = material.poisson_ratio;
+  return (1.0 + nu) * (2.0 * (1.0 - nu) / (s * s) + 7.0 - 8.0 * nu) /
+         (4.0 * std::numbers::pi * material.young_modulus * radius);
+}
+
 }  // namespace gcm::solver

@@ -24,25 +24,18 @@ class NonlocalLaw final : public ContactLaw {
   double reach(double mean_radius) const override { return options_.near_gap * mean_radius; }
   NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
                                  double tolerance) const override;
+  /// A's row for contact c lists (k, C_p(c,k)) over both particle ends p of c and every
+  /// other contact k of p.
+  void build_compliance(const ContactNetwork& network, Compliance& compliance) const override;
   const NonlocalOptions& options() const { return options_; }
 
  private:
-  /// The linear map gNL = A P of one solve: for contact c, A's row lists (k, C_p(c,k))
-  /// over both particle ends p of c and every other contact k of p.
-  struct Coupling {
-    std::vector<int> offset;
-    std::vector<int> contact;
-    std::vector<double> compliance;
-    int clamped = 0;
-  };
   /// Arrays reused from solve to solve (sizes change only when the network is rebuilt).
   struct Workspace {
-    Coupling coupling;
+    Compliance coupling;
     Eigen::VectorXd force, current, image, residual, previous_image, previous_residual;
     Eigen::MatrixXd delta_residual, delta_image, gram;
   };
-  static void build_coupling(const ContactNetwork& network, double min_half_angle_sine,
-                             Coupling& coupling);
 
   NonlocalOptions options_;
   mutable Workspace work_;
