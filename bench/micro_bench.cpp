@@ -144,6 +144,21 @@ void BM_NonlocalFixedPoint(benchmark::State& state) {
   state.counters["iterations"] = iterations;
 }
 
+// The compliance A alone: built once per fixed-point solve (BM_NonlocalFixedPoint
+// includes one build and its iterations).
+void BM_ComplianceBuild(benchmark::State& state) {
+  const Bed& bed = bed_of(static_cast<int>(state.range(0)));
+  const auto law = gcm::solver::make_contact_law("nonlocal");
+  gcm::solver::EquilibriumState eq(bed.packing, bed.die, *law, gcm::EquilibriumOptions{});
+  gcm::solver::Compliance compliance;
+  for (auto _ : state) {
+    law->build_compliance(eq.network, compliance);
+    benchmark::DoNotOptimize(compliance.value.data());
+  }
+  report(state, bed);
+  state.counters["entries"] = static_cast<double>(compliance.value.size());
+}
+
 // One Newton step: evaluation, preconditioner and the truncated CG solve.
 void BM_NewtonStep(benchmark::State& state) {
   const Bed& bed = bed_of(static_cast<int>(state.range(0)));
@@ -169,6 +184,7 @@ BENCHMARK(BM_ForceEvaluation)->GCM_SIZES;
 BENCHMARK(BM_ForceAndStiffness)->GCM_SIZES;
 BENCHMARK(BM_HessianProduct)->GCM_SIZES;
 BENCHMARK(BM_NonlocalFixedPoint)->GCM_SIZES;
+BENCHMARK(BM_ComplianceBuild)->GCM_SIZES;
 BENCHMARK(BM_NewtonStep)->GCM_SIZES;
 
 }  // namespace

@@ -3,7 +3,7 @@
 // a 40,000-sphere run) without rerunning everything before them.
 //
 //   gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S]
-//                   [--to-density RHO]
+//                   [--to-density RHO] [--coupled-tangent on|off]
 //
 // Reads the run's resolved config and frame STEP - 1, solves step STEP to the punch
 // position frame STEP has in run.json (or, when the run stopped before it, the one the
@@ -13,7 +13,8 @@
 // result's bits (an A/B of two builds that should agree compares digests). --repeat K
 // solves it K times and prints the median time. --heartbeat S prints a line to stderr every S
 // seconds while a solve runs (a step at jamming can take an hour). Exit status 0 when
-// the step converged, 1 when not, 2 on bad input.
+// the step converged, 1 when not, 2 on bad input. --coupled-tangent overrides the run's
+// solver.coupled_tangent (the A/B of the nonlocal Newton model).
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -74,11 +75,19 @@ std::uint64_t digest(const gcm::Frame& frame, const gcm::solver::StepReport& rep
 int run(int argc, char** argv) {
   std::vector<std::string_view> positional;
   int threads = 1, repeat = 1, heartbeat = 0;
-  double to_density = 0.0;  // 0: the run's own step
+  double to_density = 0.0;   // 0: the run's own step
+  int coupled_tangent = -1;  // -1: the run's own setting
   for (int k = 1; k < argc; ++k) {
     const std::string_view arg = argv[k];
     if (arg == "--to-density" && k + 1 < argc) {
       to_density = parse_density(argv[++k]);
+    } else if (arg == "--coupled-tangent" && k + 1 < argc) {
+      const std::string_view value = argv[++k];
+      if (value != "on" && value != "off") {
+        throw gcm::InputError(
+            fmt::format("--coupled-tangent: expected on or off, got '{}'", value));
+      }
+      coupled_tangent = value == "on" ? 1 : 0;
     } else if ((arg == "--threads" || arg == "--repeat" || arg == "--heartbeat") && k + 1 < argc) {
       (arg == "--threads"  ? threads
        : arg == "--repeat" ? repeat
@@ -92,7 +101,7 @@ int run(int argc, char** argv) {
   if (positional.size() != 2 || repeat < 1) {
     throw gcm::InputError(
         "usage: gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S] "
-        "[--to-density RHO]");
+        "[--to-density RHO] [--coupled-tangent on|off]");
   }
   const std::filesystem::path dir{std::string(positional[0])};
   const int step = parse_count(positional[1], "STEP");
@@ -129,6 +138,7 @@ int run(int argc, char** argv) {
   const auto law = gcm::solver::make_contact_law(to_string(config.law.type), config.law.nonlocal);
   gcm::EquilibriumOptions options = config.solver;
   options.threads = threads;
+  if (coupled_tangent >= 0) options.coupled_tangent = coupled_tangent == 1;
   omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
 
   std::vector<double> seconds;

@@ -90,6 +90,10 @@ constexpr Stiffness kModel = Stiffness::backbone;
 // stalled (30 Newton steps, 6 FIRE phases).
 constexpr double kCoupledBelow = 0.1;
 
+// The least Levenberg-Marquardt shift of the coupled model after a poor step (relative
+// to the particle stiffness); it grows 4x per poor step and falls 4x per good one.
+constexpr double kLeastShift = 1e-3;
+
 // Krylov vectors GMRES keeps before it restarts (memory: that many 3N vectors, 190 MB
 // at 40,000 spheres); 40 stagnated for minutes on a 40,000-sphere step.
 constexpr int kGmresRestart = 200;
@@ -569,6 +573,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
 
   Mechanics trial;
   NonlocalTangent tangent;
+  double shift = 0.0;  // Levenberg-Marquardt shift of the coupled model
   Eigen::Matrix3Xd trial_positions;
   Eigen::VectorXd hs;
   std::vector<double> nonlocal_before;
@@ -640,8 +645,16 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
       auto precondition = [&](const Eigen::VectorXd& v, Eigen::VectorXd& z) {
         apply_blocks(preconditioner, v, z);
       };
+      // Levenberg-Marquardt: H + shift K_p, K_p the particle stiffness, damps the soft
+      // modes along which a plain Newton step ran off at 40,000 spheres.
+      auto shifted = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) {
+        product(v, y);
+        if (shift == 0.0) return;
+        const Eigen::VectorXd& stiffness = state.mechanics.particle_stiffness;
+        for_each_index(v.size(), [&](Eigen::Index a) { y[a] += shift * stiffness[a / 3] * v[a]; });
+      };
       detail::GmresResult krylov =
-          detail::gmres(product, precondition, force, std::max(forcing, 1e-12),
+          detail::gmres(shifted, precondition, force, std::max(forcing, 1e-12),
                         options.max_linear_iterations, kGmresRestart);
       cg.step = std::move(krylov.solution);
       cg.iterations = krylov.iterations;
@@ -677,12 +690,20 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     } else {
       capped = cap_moves(step, trust);
     }
+    // The decrease the model predicts for `step` (hs = H step): of the energy for the
+    // frozen model; of the merit |F|^2 / 2 for the coupled one, whose forces derive from
+    // no energy, with the linear model F - H s.
+    auto model_decrease = [&]() {
+      if (!coupled) return detail::dot(force, step) - 0.5 * detail::dot(step, hs);
+      const Eigen::VectorXd model_residual = force - hs;
+      return 0.5 * (detail::dot(force, force) - detail::dot(model_residual, model_residual));
+    };
     product(step, hs);
-    double predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
+    double predicted = model_decrease();
     if (capped && !(predicted > 0.0) && unscaled_move > 0.0) {
       scale_to_trust();
       product(step, hs);
-      predicted = detail::dot(force, step) - 0.5 * detail::dot(step, hs);
+      predicted = model_decrease();
     }
     const double move = largest_move(step);
 
@@ -702,12 +723,17 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     double actual = energy_now - trial.energy;
     // Near convergence the energy difference drowns in round-off: use the
     // trapezoidal work of the forces along the step instead (exact for quadratics).
-    // The coupled model always does: with gNL following the positions the frozen
-    // energy is no merit function, and the law's forces derive from none.
-    if (coupled || std::abs(predicted) < 1e-10 * std::abs(energy_now)) {
+    if (coupled) {
+      actual = 0.5 * (detail::dot(force, force) -
+                      detail::dot(flat(trial.net_force), flat(trial.net_force)));
+    } else if (std::abs(predicted) < 1e-10 * std::abs(energy_now)) {
       actual = 0.5 * (detail::dot(force, step) + detail::dot(flat(trial.net_force), step));
     }
     const double ratio = predicted > 0.0 && trial_solved ? actual / predicted : -1.0;
+    if (coupled)
+      shift = ratio < 0.25   ? std::max(4.0 * shift, kLeastShift)
+              : ratio > 0.75 ? (shift > 4.0 * kLeastShift ? 0.25 * shift : 0.0)
+                             : shift;
 
     if (ratio < 0.25) {
       trust = 0.25 * move;

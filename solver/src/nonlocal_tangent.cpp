@@ -26,6 +26,13 @@ bool NonlocalTangent::build(const ContactNetwork& network, const Mechanics& mech
     }
   }
   const int active = static_cast<int>(active_.size());
+  std::vector<int> active_contacts(network.particle_count(), 0);
+  for (int c : active_) {
+    ++active_contacts[network.first[c]];
+    if (!is_wall(network.second[c])) ++active_contacts[network.second[c]];
+  }
+  backbone_.resize(active_contacts.size());
+  for (std::size_t p = 0; p < active_contacts.size(); ++p) backbone_[p] = active_contacts[p] >= 4;
   root_slope_.resize(active);
   for (int a = 0; a < active; ++a) root_slope_[a] = std::sqrt(mechanics.slope[active_[a]]);
   offset_.resize(active + 1);
@@ -129,6 +136,7 @@ void NonlocalTangent::angles(const ContactNetwork& network, const Mechanics& mec
   angle_part_.assign(network.incidence.size(), 0.0);
 #pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
   for (int p = 0; p < particles; ++p) {
+    if (!options.angles_everywhere && !backbone_[p]) continue;
     const int begin = network.incidence_offset[p], end = network.incidence_offset[p + 1];
     const Eigen::Vector3d vp = v.segment<3>(3 * p);
     for (int a = begin; a < end; ++a) {

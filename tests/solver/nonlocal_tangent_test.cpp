@@ -59,6 +59,7 @@ TEST(NonlocalTangent, ColumnMatchesFiniteDifferencesExactly) {
   ASSERT_TRUE(evaluate_state(state, *law).converged);
   NonlocalTangent tangent;
   tangent.options.tolerance = 1e-12;  // the inner solve far below the differences' 1e-8
+  tangent.options.angles_everywhere = true;
   ASSERT_TRUE(tangent.build(state.network, state.mechanics, *law));
   for (unsigned seed : {1u, 2u, 3u}) {
     const Eigen::VectorXd v = random_direction(x.size(), seed);
@@ -103,6 +104,7 @@ TEST(NonlocalTangent, OverlappingLatticeIsCloserThanFrozenAndSymmetric) {
       const double coupled_error = (coupled - differenced).norm() / differenced.norm();
       NonlocalTangent exact = tangent;
       exact.options.with_angles = true;
+      exact.options.angles_everywhere = true;
       Eigen::VectorXd full;
       ASSERT_TRUE(exact.apply(state.network, state.mechanics, v, full).ok);
       const double full_error = (full - differenced).norm() / differenced.norm();

@@ -35,6 +35,10 @@ class NonlocalTangent {
     /// Include the change of A with the contact angles: the exact Jacobian, no longer
     /// symmetric (the law's forces derive from no energy).
     bool with_angles = true;
+    /// ... at every particle; false: only at particles with at least four active
+    /// contacts, like the geometric term of Stiffness::backbone (a sphere with fewer
+    /// cannot carry load stably, and the term there only makes the model indefinite).
+    bool angles_everywhere = false;
   };
   struct Summary {
     bool ok = true;      ///< false: (I - S) not positive definite, or no convergence
@@ -73,6 +77,7 @@ class NonlocalTangent {
   mutable Eigen::VectorXd angle_term_;      // (dA/dx v) P per contact, m
   mutable std::vector<double> angle_part_;  // its share from each incidence entry, m
   std::vector<int> active_index_;           // active index of each contact, -1 if not active
+  std::vector<char> backbone_;              // per particle: at least four active contacts
 };
 
 }  // namespace gcm::solver
