@@ -624,7 +624,6 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     const auto t0 = Clock::now();
     // The coupled model where the law has one and its linearised fixed point is stable;
     // where it is not (I - S indefinite), this step falls back to frozen gNL.
-    tangent.options.with_angles = true;
     bool coupled = options.coupled_tangent && summary.residual < kCoupledBelow &&
                    tangent.build(state.network, state.mechanics, law);
     const int failures_before = summary.tangent_failures;
