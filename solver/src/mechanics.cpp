@@ -36,6 +36,18 @@ struct ChunkSums {
 
 }  // namespace
 
+std::vector<int> active_contact_counts(const ContactNetwork& network,
+                                       std::span<const double> force) {
+  std::vector<int> count(network.particle_count(), 0);
+  for (int c = 0; c < network.size(); ++c) {
+    if (force[c] > 0.0) {
+      ++count[network.first[c]];
+      if (!is_wall(network.second[c])) ++count[network.second[c]];
+    }
+  }
+  return count;
+}
+
 void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
                         Stiffness stiffness, Mechanics& mechanics, Potential potential) {
   const bool with_stiffness = stiffness != Stiffness::none;
@@ -123,19 +135,10 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
   mechanics.active_contacts = sums.active;
   mechanics.mean_contact_force = sums.active > 0 ? sums.total / sums.active : 0.0;
 
-  // A frictionless sphere with fewer than four contacts cannot carry load in stable
-  // equilibrium: the backbone model keeps the geometric term only between spheres
-  // that can.
+  // The backbone model keeps the geometric term only between spheres that can carry load.
   std::vector<int> active_count;
-  if (stiffness == Stiffness::backbone) {
-    active_count.assign(particles, 0);
-    for (int c = 0; c < contacts; ++c) {
-      if (mechanics.force[c] > 0.0) {
-        ++active_count[network.first[c]];
-        if (!is_wall(network.second[c])) ++active_count[network.second[c]];
-      }
-    }
-  }
+  if (stiffness == Stiffness::backbone)
+    active_count = active_contact_counts(network, mechanics.force);
   if (with_stiffness) {
 #pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
     for (int c = 0; c < contacts; ++c) {
@@ -164,8 +167,9 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
         default:
           block = slope * nn;
           if (stiffness == Stiffness::exact ||
-              (stiffness == Stiffness::backbone && active_count[network.first[c]] >= 4 &&
-               active_count[network.second[c]] >= 4)) {
+              (stiffness == Stiffness::backbone &&
+               active_count[network.first[c]] >= kBackboneContacts &&
+               active_count[network.second[c]] >= kBackboneContacts)) {
             block -= (p / network.distance[c]) * (Eigen::Matrix3d::Identity() - nn);
           }
       }

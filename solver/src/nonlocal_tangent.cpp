@@ -26,13 +26,11 @@ bool NonlocalTangent::build(const ContactNetwork& network, const Mechanics& mech
     }
   }
   const int active = static_cast<int>(active_.size());
-  std::vector<int> active_contacts(network.particle_count(), 0);
-  for (int c : active_) {
-    ++active_contacts[network.first[c]];
-    if (!is_wall(network.second[c])) ++active_contacts[network.second[c]];
-  }
+  const std::vector<int> active_contacts = active_contact_counts(network, mechanics.force);
   backbone_.resize(active_contacts.size());
-  for (std::size_t p = 0; p < active_contacts.size(); ++p) backbone_[p] = active_contacts[p] >= 4;
+  for (std::size_t p = 0; p < active_contacts.size(); ++p) {
+    backbone_[p] = active_contacts[p] >= kBackboneContacts;
+  }
   root_slope_.resize(active);
   for (int a = 0; a < active; ++a) root_slope_[a] = std::sqrt(mechanics.slope[active_[a]]);
   offset_.resize(active + 1);

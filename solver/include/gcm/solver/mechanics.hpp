@@ -60,6 +60,14 @@ struct Mechanics {
   double max_net_force() const;
 };
 
+/// A frictionless sphere with fewer active contacts (walls included) cannot carry load in
+/// stable equilibrium: the load-bearing backbone is the particles with at least this many.
+inline constexpr int kBackboneContacts = 4;
+
+/// Contacts with P > 0 (`force`, one per contact) of each particle, walls included. O(M).
+std::vector<int> active_contact_counts(const ContactNetwork& network,
+                                       std::span<const double> force);
+
 /// Evaluates `mechanics` for `network` (kinematics up to date) and `nonlocal` (one
 /// gNL per contact). O(M), parallel, deterministic for any thread count.
 void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
