@@ -144,6 +144,23 @@ void BM_NonlocalFixedPoint(benchmark::State& state) {
   state.counters["iterations"] = iterations;
 }
 
+// A re-solve from the solution: one build of A and one product, as the loose solves of a
+// FIRE relaxation (one to three iterations each) mostly are.
+void BM_NonlocalResolve(benchmark::State& state) {
+  const Bed& bed = bed_of(static_cast<int>(state.range(0)));
+  const auto law = gcm::solver::make_contact_law("nonlocal");
+  gcm::solver::EquilibriumState eq(bed.packing, bed.die, *law, gcm::EquilibriumOptions{});
+  std::vector<double> nonlocal(eq.network.size(), 0.0);
+  law->solve_nonlocal(eq.network, nonlocal);
+  int iterations = 0;
+  for (auto _ : state) {
+    iterations = law->solve_nonlocal(eq.network, nonlocal).iterations;
+    benchmark::DoNotOptimize(nonlocal.data());
+  }
+  report(state, bed);
+  state.counters["iterations"] = iterations;
+}
+
 // The compliance A alone: built once per fixed-point solve (BM_NonlocalFixedPoint
 // includes one build and its iterations).
 void BM_ComplianceBuild(benchmark::State& state) {
@@ -184,6 +201,7 @@ BENCHMARK(BM_ForceEvaluation)->GCM_SIZES;
 BENCHMARK(BM_ForceAndStiffness)->GCM_SIZES;
 BENCHMARK(BM_HessianProduct)->GCM_SIZES;
 BENCHMARK(BM_NonlocalFixedPoint)->GCM_SIZES;
+BENCHMARK(BM_NonlocalResolve)->GCM_SIZES;
 BENCHMARK(BM_ComplianceBuild)->GCM_SIZES;
 BENCHMARK(BM_NewtonStep)->GCM_SIZES;
 

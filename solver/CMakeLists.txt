@@ -15,3 +15,6 @@ gcm_add_module(solver
   PRIVATE_DEPS fmt::fmt OpenMP::OpenMP_CXX)
 # Eigen's own OpenMP would make reductions depend on the thread count.
 target_compile_definitions(gcm_solver PRIVATE EIGEN_DONT_PARALLELIZE)
+# The compliance build takes a square root per pair of contacts at a particle; without
+# errno, GCC vectorises it (the results are the same: IEEE square roots are exact-rounded).
+set_source_files_properties(src/nonlocal_law.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

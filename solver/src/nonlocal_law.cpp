@@ -12,13 +12,70 @@
 
 namespace gcm::solver {
 
-// A's row for contact c lists its couplings seen from its first particle, then from its
-// second, each in the order of that particle's incidence list. Positions are fixed during
-// a solve, so A is built once per call; C_p(c,k) = C_p(k,c), so each pair of contacts at a
-// particle is computed once and written into both rows (half the square roots and
-// divisions; the build was 40 % of a nonlocal run's time at one build per FIRE iteration).
-void NonlocalLaw::build_compliance(const ContactNetwork& network, Compliance& coupling) const {
+// The couplings of each particle p, C_p(c_a, c_b) for a < b in p's incidence order, row
+// by row: the pair's value once, written in order. The half-angle is computed from the
+// contacts' unit directions, s = sin(theta/2) = |d_a - d_b| / 2, with no trigonometry.
+void NonlocalLaw::build_pairs(const ContactNetwork& network, PairCompliance& pairs) const {
   const double min_half_angle_sine = options_.min_half_angle_sine;
+  const int particles = network.particle_count();
+  pairs.offset.resize(particles + 1);
+  int total = 0, max_degree = 0;
+  pairs.offset[0] = 0;
+  for (int p = 0; p < particles; ++p) {
+    const int degree = network.incidence_offset[p + 1] - network.incidence_offset[p];
+    total += degree * (degree - 1) / 2;
+    pairs.offset[p + 1] = total;
+    max_degree = std::max(max_degree, degree);
+  }
+  pairs.max_degree = max_degree;
+  pairs.value.resize(pairs.offset[particles]);
+  int clamped = 0;
+#pragma omp parallel if (particles >= detail::kParallelMin)
+  {
+    // p's contact directions, one array per coordinate: the inner loop is then
+    // contiguous, and the compiler vectorises its square roots and divisions.
+    std::vector<double> x(pairs.max_degree), y(pairs.max_degree), z(pairs.max_degree);
+#pragma omp for schedule(static) reduction(+ : clamped)
+    for (int p = 0; p < particles; ++p) {
+      const int begin = network.incidence_offset[p];
+      const int degree = network.incidence_offset[p + 1] - begin;
+      for (int a = 0; a < degree; ++a) {
+        // direction(c, p) = -normal[c] where p is c's first end.
+        const Eigen::Vector3d& normal = network.normal[network.incidence[begin + a]];
+        const double sign = -network.incidence_sign[begin + a];
+        x[a] = sign * normal.x();
+        y[a] = sign * normal.y();
+        z[a] = sign * normal.z();
+      }
+      const Material material = network.material[p];  // a copy: no aliasing with `value`
+      const double radius = network.radius[p];
+      double* value = pairs.value.data() + pairs.offset[p];
+      const double *xs = x.data(), *ys = y.data(), *zs = z.data();
+      for (int a = 0; a < degree; ++a) {
+        int below = 0;
+        const double xa = xs[a], ya = ys[a], za = zs[a];
+#pragma omp simd reduction(+ : below)
+        for (int b = a + 1; b < degree; ++b) {
+          const double dx = xa - xs[b], dy = ya - ys[b], dz = za - zs[b];
+          const double s = 0.5 * std::sqrt(dx * dx + dy * dy + dz * dz);
+          below += s < min_half_angle_sine;
+          value[b - a - 1] =
+              nonlocal_compliance(material, radius, std::max(s, min_half_angle_sine));
+        }
+        value += degree - a - 1;
+        clamped += 2 * below;  // two entries of A per pair
+      }
+    }
+  }
+  pairs.clamped = clamped;
+}
+
+// A's row for contact c lists its couplings seen from its first particle, then from its
+// second, each in the order of that particle's incidence list: the pairs of each
+// particle, each value written into both of its rows.
+void NonlocalLaw::build_compliance(const ContactNetwork& network, Compliance& coupling) const {
+  PairCompliance& pairs = work_.pairs;
+  build_pairs(network, pairs);
   const int count = network.size();
   const int particles = network.particle_count();
   auto others = [&](int p) { return static_cast<int>(network.contacts_of(p).size()) - 1; };
@@ -34,69 +91,90 @@ void NonlocalLaw::build_compliance(const ContactNetwork& network, Compliance& co
   };
   coupling.contact.resize(coupling.offset[count]);
   coupling.value.resize(coupling.offset[count]);
-  int clamped = 0;
-#pragma omp parallel for schedule(static) reduction(+ : clamped) if (count >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
   for (int p = 0; p < particles; ++p) {
     const std::span<const int> incident = network.contacts_of(p);
     const int size = static_cast<int>(incident.size());
+    const double* value = pairs.value.data() + pairs.offset[p];
     for (int a = 0; a < size; ++a) {
       const int c = incident[a];
-      const Eigen::Vector3d dc = network.direction(c, p);
       const int row_c = segment(c, p);
-      for (int b = a + 1; b < size; ++b) {
+      for (int b = a + 1; b < size; ++b, ++value) {
         const int k = incident[b];
-        // s = sin(theta/2) = |d_c - d_k| / 2 for unit directions: no trigonometry.
-        double s = 0.5 * (dc - network.direction(k, p)).norm();
-        if (s < min_half_angle_sine) {
-          s = min_half_angle_sine;
-          clamped += 2;
-        }
-        const double value = nonlocal_compliance(network.material[p], network.radius[p], s);
         // Row c skips c itself (at a < b); row k skips k (at b > a).
         const int in_c = row_c + b - 1;
         const int in_k = segment(k, p) + a;
         coupling.contact[in_c] = k;
-        coupling.value[in_c] = value;
+        coupling.value[in_c] = *value;
         coupling.contact[in_k] = c;
-        coupling.value[in_k] = value;
+        coupling.value[in_k] = *value;
       }
     }
   }
-  coupling.clamped = clamped;
-  coupling.min_half_angle_sine = min_half_angle_sine;
+  coupling.clamped = pairs.clamped;
+  coupling.min_half_angle_sine = options_.min_half_angle_sine;
 }
 
 NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
                                             std::vector<double>& nonlocal, double tolerance) const {
   const int count = network.size();
+  const int particles = network.particle_count();
   nonlocal.resize(count, 0.0);
   NonlocalSummary summary;
   if (count == 0) return summary;
-  build_compliance(network, work_.coupling);
-  const Compliance& coupling = work_.coupling;
-  summary.clamped_angles = coupling.clamped;
+  PairCompliance& pairs = work_.pairs;
+  build_pairs(network, pairs);
+  summary.clamped_angles = pairs.clamped;
   const double mean_radius = network.radius.mean();
   const double divergence_limit = options_.divergence_radii * mean_radius;
   // Only ever looser than the law's own; NaN, infinite or negative requests fall back to it.
   const double stop =
       tolerance > options_.tolerance && std::isfinite(tolerance) ? tolerance : options_.tolerance;
 
-  Eigen::VectorXd& force = work_.force;
+  Eigen::VectorXd &force = work_.force, &at_first = work_.at_first, &at_second = work_.at_second;
   force.resize(count);
-  // T(gNL) = A P(g + gNL).
+  at_first.resize(count);
+  at_second.setZero(count);  // wall contacts have no second sum
+  const bool parallel = count >= detail::kParallelMin;
+  // T(gNL) = A P(g + gNL), particle by particle: the pair (a, b) at p adds C_p(a, b) P_b to
+  // a's sum at p and C_p(a, b) P_a to b's; a contact's image is its first end's sum plus
+  // its second's. Each (contact, end) sum has one writer, so the result is the same bits
+  // for any thread count. Each value is read once, in order (A stored by rows read every
+  // value twice, with its index, and cost as much to build as a product).
   auto apply = [&](const Eigen::VectorXd& g_nonlocal, Eigen::VectorXd& image) {
-#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (parallel)
     for (int c = 0; c < count; ++c) {
       force[c] = hertz_force(network.hertz[c], network.gap[c] + g_nonlocal[c]);
     }
-#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
-    for (int c = 0; c < count; ++c) {
-      double sum = 0.0;
-      for (int e = coupling.offset[c]; e < coupling.offset[c + 1]; ++e) {
-        sum += coupling.value[e] * force[coupling.contact[e]];
+#pragma omp parallel if (parallel)
+    {
+      std::vector<double> local_force(pairs.max_degree), local_sum(pairs.max_degree);
+#pragma omp for schedule(static)
+      for (int p = 0; p < particles; ++p) {
+        const int begin = network.incidence_offset[p];
+        const int degree = network.incidence_offset[p + 1] - begin;
+        for (int a = 0; a < degree; ++a) {
+          local_force[a] = force[network.incidence[begin + a]];
+          local_sum[a] = 0.0;
+        }
+        const double* value = pairs.value.data() + pairs.offset[p];
+        for (int a = 0; a < degree; ++a) {
+          const double force_a = local_force[a];
+          double sum = local_sum[a];
+          for (int b = a + 1; b < degree; ++b, ++value) {
+            sum += *value * local_force[b];
+            local_sum[b] += *value * force_a;
+          }
+          local_sum[a] = sum;
+        }
+        for (int a = 0; a < degree; ++a) {
+          const int c = network.incidence[begin + a];
+          (network.incidence_sign[begin + a] > 0.0 ? at_first : at_second)[c] = local_sum[a];
+        }
       }
-      image[c] = sum;
     }
+#pragma omp parallel for schedule(static) if (parallel)
+    for (int c = 0; c < count; ++c) image[c] = at_first[c] + at_second[c];
   };
 
   Eigen::VectorXd& current = work_.current;

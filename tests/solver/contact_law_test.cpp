@@ -4,7 +4,9 @@
 #include "gcm/solver/contact_law.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -191,6 +193,81 @@ TEST(NonlocalLaw, LooseToleranceStopsEarlierAndNothingTightensTheLaws) {
     EXPECT_EQ(summary.iterations, exact.iterations) << ignored;
     EXPECT_EQ(gap, exact_gap) << ignored;
   }
+}
+
+// A squeezed bed of overlapping spheres with walls: contacts at general angles, each
+// pair of them at a particle coupled. Large enough (over 4,096 candidates) for the
+// parallel loops to run.
+EquilibriumState overlapping_bed(const ContactLaw& law, double nu) {
+  const Packing packing = test::loose_lattice(8, 18.0 * kRadius, 1.97, 0.01, nu, 5);
+  Die die = test::die_around(packing, 17.9 * kRadius);
+  die.z_lower += 0.01 * kRadius;
+  die.z_upper -= 0.01 * kRadius;
+  return EquilibriumState(packing, die, law, EquilibriumOptions{});
+}
+
+// The solution against PHYSICS.md's definition evaluated term by term with the angles
+// from arccos: gNL_c = sum over both particle ends p of c and every other contact k of p
+// of C_p(theta_ck) P_k. The law's own product (pairs of contacts per particle) and its
+// row form A (build_compliance) must both give it. The fixed point stops at a change of
+// 1e-12 of the largest overlap (its error is that over 1 - q, q the contraction), and
+// the arccos angles differ from the law's chord ones by round-off (1e-15 in s above the
+// clamp), so 1e-9 of the largest overlap leaves room for q up to 0.999.
+TEST(NonlocalLaw, SolutionSatisfiesTheDefinitionTermByTerm) {
+  for (double nu : {0.35, 0.45}) {
+    const auto law = make_contact_law("nonlocal");
+    EquilibriumState state = overlapping_bed(*law, nu);
+    ASSERT_TRUE(evaluate_state(state, *law).converged) << nu;
+    const ContactNetwork& network = state.network;
+    ASSERT_GT(network.size(), 4096);
+    const int count = network.size();
+    std::vector<double> force(count);
+    double largest_overlap = 0.0;
+    int coupled = 0;
+    for (int c = 0; c < count; ++c) {
+      force[c] = hertz_force(network.hertz[c], network.gap[c] + state.nonlocal[c]);
+      largest_overlap = std::max(largest_overlap, network.gap[c] + state.nonlocal[c]);
+    }
+    Compliance rows;
+    law->build_compliance(network, rows);
+    const double min_sine = NonlocalOptions{}.min_half_angle_sine;
+    for (int c = 0; c < count; ++c) {
+      double expected = 0.0;
+      for (int p : {network.first[c], network.second[c]}) {
+        if (is_wall(p)) continue;
+        for (int k : network.contacts_of(p)) {
+          if (k == c) continue;
+          const double cosine =
+              std::clamp(network.direction(c, p).dot(network.direction(k, p)), -1.0, 1.0);
+          const double sine = std::max(std::sin(0.5 * std::acos(cosine)), min_sine);
+          expected += nonlocal_compliance(network.material[p], network.radius[p], sine) * force[k];
+          coupled += force[k] > 0.0;
+        }
+      }
+      double from_rows = 0.0;
+      for (int e = rows.offset[c]; e < rows.offset[c + 1]; ++e) {
+        from_rows += rows.value[e] * force[rows.contact[e]];
+      }
+      EXPECT_NEAR(state.nonlocal[c], expected, 1e-9 * largest_overlap) << nu << " contact " << c;
+      EXPECT_NEAR(from_rows, expected, 1e-9 * largest_overlap) << nu << " contact " << c;
+    }
+    EXPECT_GT(coupled, count) << "the bed must couple its contacts";
+  }
+}
+
+// Every (contact, end) sum of the product has one writer: one and two threads give the
+// same bits.
+TEST(NonlocalLaw, ThreadCountDoesNotChangeTheSolution) {
+  const auto law = make_contact_law("nonlocal");
+  EquilibriumState state = overlapping_bed(*law, 0.35);
+  std::vector<double> solutions[2];
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    solutions[threads - 1].assign(state.network.size(), 0.0);
+    EXPECT_TRUE(law->solve_nonlocal(state.network, solutions[threads - 1]).converged);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(solutions[0], solutions[1]);
 }
 
 class LawContract : public ::testing::TestWithParam<ContactLawEntry> {};

@@ -12,11 +12,13 @@ namespace gcm::solver {
 /// sums of their particle and with no sum of their own. Solved at fixed positions by
 /// fixed-point iteration with Anderson acceleration, warm-started; divergence (gNL
 /// beyond divergence_radii R or non-finite) and stagnation are reported as
-/// "no nonlocal equilibrium". Cost per iteration O(sum_p Z_p^2), about 170 N.
-/// The law keeps its work arrays from one solve to the next (a FIRE relaxation solves
-/// once per iteration, and allocating the coupling every time cost a sixth of a
-/// 40,000-sphere step in page faults), so one law object must not solve two networks
-/// at the same time.
+/// "no nonlocal equilibrium". Cost per solve O(sum_p Z_p^2 / 2) to build the
+/// couplings (one value per pair of contacts at a particle: 2.27 million for the 37,000
+/// spheres of the benchmark bed, Z about 11.5) and about as much per
+/// iteration. The law keeps its work arrays from one solve to the next (a FIRE
+/// relaxation solves every few iterations, and allocating the coupling every time cost a
+/// sixth of a 40,000-sphere step in page faults), so one law object must not solve two
+/// networks at the same time.
 class NonlocalLaw final : public ContactLaw {
  public:
   explicit NonlocalLaw(const NonlocalOptions& options) : options_(options) {}
@@ -25,15 +27,28 @@ class NonlocalLaw final : public ContactLaw {
   NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
                                  double tolerance) const override;
   /// A's row for contact c lists (k, C_p(c,k)) over both particle ends p of c and every
-  /// other contact k of p.
+  /// other contact k of p (the same values as the solve's). O(sum_p Z_p^2).
   void build_compliance(const ContactNetwork& network, Compliance& compliance) const override;
   const NonlocalOptions& options() const { return options_; }
 
  private:
+  /// A by particles: for particle p with incident contacts c_0 .. c_{Z-1} (its incidence
+  /// order), C_p(c_a, c_b) for a < b, row by row from value[offset[p]]. Half the values
+  /// of the row form and no indices: a product reads each value once, in order.
+  struct PairCompliance {
+    std::vector<int> offset;  ///< particle_count + 1 entries
+    std::vector<double> value;
+    int max_degree = 0;  ///< largest Z_p
+    int clamped = 0;     ///< entries of A whose sin(theta/2) was clamped (two per pair)
+  };
+  /// O(sum_p Z_p^2 / 2).
+  void build_pairs(const ContactNetwork& network, PairCompliance& pairs) const;
+
   /// Arrays reused from solve to solve (sizes change only when the network is rebuilt).
   struct Workspace {
-    Compliance coupling;
-    Eigen::VectorXd force, current, image, residual, previous_image, previous_residual;
+    PairCompliance pairs;
+    Eigen::VectorXd force, at_first, at_second, current, image, residual, previous_image,
+        previous_residual;
     Eigen::MatrixXd delta_residual, delta_image, gram;
   };
 
