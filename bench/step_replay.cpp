@@ -3,7 +3,7 @@
 // a 40,000-sphere run) without rerunning everything before them.
 //
 //   gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S]
-//                   [--to-density RHO] [--coupled-tangent on|off]
+//                   [--to-density RHO] [--coupled-tangent on|off] [--neighbour-skin S]
 //
 // Reads the run's resolved config and frame STEP - 1, solves step STEP to the punch
 // position frame STEP has in run.json (or, when the run stopped before it, the one the
@@ -14,7 +14,8 @@
 // solves it K times and prints the median time. --heartbeat S prints a line to stderr every S
 // seconds while a solve runs (a step at jamming can take an hour). Exit status 0 when
 // the step converged, 1 when not, 2 on bad input. --coupled-tangent overrides the run's
-// solver.coupled_tangent (the A/B of the nonlocal Newton model).
+// solver.coupled_tangent (the A/B of the nonlocal Newton model), --neighbour-skin its
+// solver.neighbour_skin (radii, in (0, 2]: the A/B of the skin on the same input).
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -41,6 +42,16 @@ int parse_count(std::string_view text, std::string_view what) {
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc{} || end != text.data() + text.size() || value < 0) {
     throw gcm::InputError(fmt::format("{}: expected a whole number >= 0, got '{}'", what, text));
+  }
+  return value;
+}
+
+double parse_skin(std::string_view text) {
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc{} || end != text.data() + text.size() || !(value > 0.0 && value <= 2.0)) {
+    throw gcm::InputError(
+        fmt::format("--neighbour-skin: expected a skin in radii in (0, 2], got '{}'", text));
   }
   return value;
 }
@@ -77,10 +88,13 @@ int run(int argc, char** argv) {
   int threads = 1, repeat = 1, heartbeat = 0;
   double to_density = 0.0;   // 0: the run's own step
   int coupled_tangent = -1;  // -1: the run's own setting
+  double skin = -1.0;        // < 0: the run's own
   for (int k = 1; k < argc; ++k) {
     const std::string_view arg = argv[k];
     if (arg == "--to-density" && k + 1 < argc) {
       to_density = parse_density(argv[++k]);
+    } else if (arg == "--neighbour-skin" && k + 1 < argc) {
+      skin = parse_skin(argv[++k]);
     } else if (arg == "--coupled-tangent" && k + 1 < argc) {
       const std::string_view value = argv[++k];
       if (value != "on" && value != "off") {
@@ -101,7 +115,7 @@ int run(int argc, char** argv) {
   if (positional.size() != 2 || repeat < 1) {
     throw gcm::InputError(
         "usage: gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S] "
-        "[--to-density RHO] [--coupled-tangent on|off]");
+        "[--to-density RHO] [--coupled-tangent on|off] [--neighbour-skin S]");
   }
   const std::filesystem::path dir{std::string(positional[0])};
   const int step = parse_count(positional[1], "STEP");
@@ -139,6 +153,7 @@ int run(int argc, char** argv) {
   gcm::EquilibriumOptions options = config.solver;
   options.threads = threads;
   if (coupled_tangent >= 0) options.coupled_tangent = coupled_tangent == 1;
+  if (skin >= 0.0) options.neighbour_skin = skin;
   omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
 
   std::vector<double> seconds;

@@ -197,13 +197,16 @@ TEST(NonlocalLaw, LooseToleranceStopsEarlierAndNothingTightensTheLaws) {
 
 // A squeezed bed of overlapping spheres with walls: contacts at general angles, each
 // pair of them at a particle coupled. Large enough (over 4,096 candidates) for the
-// parallel loops to run.
+// parallel loops to run. A skin of 1 R puts the lattice's diagonals (gap -0.79 R, beyond
+// the reach) in the candidate list too.
 EquilibriumState overlapping_bed(const ContactLaw& law, double nu) {
   const Packing packing = test::loose_lattice(8, 18.0 * kRadius, 1.97, 0.01, nu, 5);
   Die die = test::die_around(packing, 17.9 * kRadius);
   die.z_lower += 0.01 * kRadius;
   die.z_upper -= 0.01 * kRadius;
-  return EquilibriumState(packing, die, law, EquilibriumOptions{});
+  EquilibriumOptions options;
+  options.neighbour_skin = 1.0;
+  return EquilibriumState(packing, die, law, options);
 }
 
 // The solution against PHYSICS.md's definition evaluated term by term with the angles
@@ -253,6 +256,35 @@ TEST(NonlocalLaw, SolutionSatisfiesTheDefinitionTermByTerm) {
     }
     EXPECT_GT(coupled, count) << "the bed must couple its contacts";
   }
+}
+
+// The skin only adds candidates beyond the reach, which carry no force: skins of 0.3 R
+// (the lattice's diagonals not in the list) and 1 R (in it) give the same gNL on the
+// contacts both lists hold, to the fixed point's tolerance (1e-12 of the largest
+// overlap, 1e-9 with the margin of the test above).
+TEST(NonlocalLaw, SkinDoesNotEnterThePhysics) {
+  const auto law = make_contact_law("nonlocal");
+  EquilibriumState wide = overlapping_bed(*law, 0.35);
+  ASSERT_TRUE(evaluate_state(wide, *law).converged);
+  const Packing packing = test::loose_lattice(8, 18.0 * kRadius, 1.97, 0.01, 0.35, 5);
+  EquilibriumOptions options;
+  options.neighbour_skin = 0.3;
+  EquilibriumState narrow(packing, wide.die, *law, options);
+  ASSERT_TRUE(evaluate_state(narrow, *law).converged);
+  ASSERT_LT(narrow.network.size(), wide.network.size());
+  double largest_overlap = 0.0;
+  for (int c = 0; c < wide.network.size(); ++c) {
+    largest_overlap = std::max(largest_overlap, wide.network.gap[c] + wide.nonlocal[c]);
+  }
+  int matched = 0;
+  for (int c = 0, w = 0; c < narrow.network.size(); ++c) {
+    // Both lists are sorted by first particle, then partner.
+    auto key = [](const ContactNetwork& n, int k) { return std::pair{n.first[k], n.second[k]}; };
+    while (key(wide.network, w) != key(narrow.network, c)) ++w;
+    EXPECT_NEAR(narrow.nonlocal[c], wide.nonlocal[w], 1e-9 * largest_overlap) << "contact " << c;
+    ++matched;
+  }
+  EXPECT_EQ(matched, narrow.network.size());
 }
 
 // Every (contact, end) sum of the product has one writer: one and two threads give the
