@@ -46,22 +46,13 @@ int parse_count(std::string_view text, std::string_view what) {
   return value;
 }
 
-double parse_skin(std::string_view text) {
+// A number in (0, 2] for `option` (what it is: `meaning`).
+double parse_in_range(std::string_view text, std::string_view option, std::string_view meaning) {
   double value = 0.0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc{} || end != text.data() + text.size() || !(value > 0.0 && value <= 2.0)) {
     throw gcm::InputError(
-        fmt::format("--neighbour-skin: expected a skin in radii in (0, 2], got '{}'", text));
-  }
-  return value;
-}
-
-double parse_density(std::string_view text) {
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || !(value > 0.0 && value <= 2.0)) {
-    throw gcm::InputError(
-        fmt::format("--to-density: expected a relative density in (0, 2], got '{}'", text));
+        fmt::format("{}: expected {} in (0, 2], got '{}'", option, meaning, text));
   }
   return value;
 }
@@ -92,9 +83,9 @@ int run(int argc, char** argv) {
   for (int k = 1; k < argc; ++k) {
     const std::string_view arg = argv[k];
     if (arg == "--to-density" && k + 1 < argc) {
-      to_density = parse_density(argv[++k]);
+      to_density = parse_in_range(argv[++k], arg, "a relative density");
     } else if (arg == "--neighbour-skin" && k + 1 < argc) {
-      skin = parse_skin(argv[++k]);
+      skin = parse_in_range(argv[++k], arg, "a skin in radii");
     } else if (arg == "--coupled-tangent" && k + 1 < argc) {
       const std::string_view value = argv[++k];
       if (value != "on" && value != "off") {
