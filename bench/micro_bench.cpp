@@ -161,8 +161,8 @@ void BM_NonlocalResolve(benchmark::State& state) {
   state.counters["iterations"] = iterations;
 }
 
-// The compliance A alone: built once per fixed-point solve (BM_NonlocalFixedPoint
-// includes one build and its iterations).
+// A by rows (build_compliance), as the coupled tangent builds it once per Newton step:
+// the per-particle pairs of the fixed point, then scattered into both rows of each.
 void BM_ComplianceBuild(benchmark::State& state) {
   const Bed& bed = bed_of(static_cast<int>(state.range(0)));
   const auto law = gcm::solver::make_contact_law("nonlocal");

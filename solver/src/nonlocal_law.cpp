@@ -133,7 +133,7 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
 
   Eigen::VectorXd &force = work_.force, &at_first = work_.at_first, &at_second = work_.at_second;
   force.resize(count);
-  at_first.resize(count);
+  at_first.resize(count);    // every contact is in its first particle's list: all written
   at_second.setZero(count);  // wall contacts have no second sum
   const bool parallel = count >= detail::kParallelMin;
   // T(gNL) = A P(g + gNL), particle by particle: the pair (a, b) at p adds C_p(a, b) P_b to
