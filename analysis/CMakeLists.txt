@@ -1,9 +1,11 @@
-# analysis: coordination, neighbours, pressures, force and contact-radius networks, the
-# paper's fitted laws and the report (DESIGN.md section 2). Depends on core and fitting
-# only; nlohmann-json and fmt stay behind the .cpp files.
+# analysis: coordination, neighbours, pressures, force and contact-radius networks, bond
+# order, the paper's fitted laws and the report (DESIGN.md section 2). Depends on core and
+# fitting only; nlohmann-json, fmt, GSL (spherical harmonics) and nanoflann (k nearest
+# neighbours) stay behind the .cpp files.
 gcm_add_module(analysis
   SOURCES
     src/binomial.cpp
+    src/bond_order.cpp
     src/bulk.cpp
     src/contact_network.cpp
     src/coordination.cpp
@@ -20,4 +22,4 @@ gcm_add_module(analysis
     src/run_analysis.cpp
     src/tables.cpp
   PUBLIC_DEPS gcm::core gcm::fitting
-  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt GSL::gsl nanoflann::nanoflann)

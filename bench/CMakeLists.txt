@@ -1,7 +1,7 @@
 # Benchmarks (Google Benchmark from Debian). Speed is measured here, never in tests.
 find_package(benchmark REQUIRED)
 add_executable(gcm_micro_bench micro_bench.cpp)
-target_link_libraries(gcm_micro_bench PRIVATE gcm::solver benchmark::benchmark OpenMP::OpenMP_CXX)
+target_link_libraries(gcm_micro_bench PRIVATE gcm::solver gcm::analysis benchmark::benchmark OpenMP::OpenMP_CXX)
 gcm_set_warnings(gcm_micro_bench)
 
 # Replays one load step of a run (solver tuning on the steps that matter).

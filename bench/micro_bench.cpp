@@ -1,7 +1,7 @@
-// Microbenchmarks of the solver's kernels on a compacted bed: a jittered FCC lattice
-// of equal spheres (R = 0.125 mm, E = 7 GPa, nu = 0.35) filling a die, with centre
-// spacing 0.99 x 2R, so that every sphere carries about 12 contacts (Z near 11.5 as
-// in the calibration). Sizes: 10k, 40k, 160k spheres.
+// Microbenchmarks of the solver's kernels (and the analysis's bond order) on a compacted bed: a
+// jittered FCC lattice of equal spheres (R = 0.125 mm, E = 7 GPa, nu = 0.35) filling a die, with
+// centre spacing 0.99 x 2R, so that every sphere carries about 12 contacts (Z near 11.5 as in the
+// issue's calibration). Sizes: 10k, 40k, 160k spheres.
 //   build/release/bench/gcm_micro_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 
+#include "gcm/analysis/bond_order.hpp"
 #include "gcm/solver/contact_law.hpp"
 #include "gcm/solver/equilibrium.hpp"
 #include "gcm/solver/mechanics.hpp"
@@ -195,6 +196,15 @@ void BM_NewtonStep(benchmark::State& state) {
 }
 
 #define GCM_SIZES Arg(10000)->Arg(40000)->Arg(160000)->Unit(benchmark::kMillisecond)
+// gcm-analyze's per-frame structure: q6 and the crystal-like particles (k = 12).
+void BM_BondOrder(benchmark::State& state) {
+  const Bed& bed = bed_of(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(gcm::analysis::bond_order(bed.packing, {}).q.data());
+  }
+  report(state, bed);
+}
+
 BENCHMARK(BM_NeighbourSearch)->GCM_SIZES;
 BENCHMARK(BM_KinematicsUpdate)->GCM_SIZES;
 BENCHMARK(BM_ForceEvaluation)->GCM_SIZES;
@@ -204,6 +214,7 @@ BENCHMARK(BM_NonlocalFixedPoint)->GCM_SIZES;
 BENCHMARK(BM_NonlocalResolve)->GCM_SIZES;
 BENCHMARK(BM_ComplianceBuild)->GCM_SIZES;
 BENCHMARK(BM_NewtonStep)->GCM_SIZES;
+BENCHMARK(BM_BondOrder)->GCM_SIZES;
 
 }  // namespace
 

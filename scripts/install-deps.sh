@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake git pkg-config
   libeigen3-dev libgsl-dev libnlopt-cxx-dev libfmt-dev nlohmann-json3-dev libhdf5-dev
+  libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   libssl-dev

@@ -116,8 +116,15 @@ FrameAnalysis analyze_frame(const Frame& frame, const AnalysisOptions& options) 
   if (!frame.converged) skip = "the frame did not converge";
   a.pp = analyze_network(networks.pp, DistributionForm::pp_force, options, skip);
   a.pw = analyze_network(networks.pw, DistributionForm::pw_force, options, skip);
-  a.pw_pp_ratio = a.pp.count > 0 ? static_cast<double>(a.pw.count) / a.pp.count
-                                 : std::numeric_limits<double>::quiet_NaN();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  a.pw_pp_ratio = a.pp.count > 0 ? static_cast<double>(a.pw.count) / a.pp.count : kNaN;
+  long bed_pairs = 0;
+  for (std::size_t c = 0; c < e.size(); ++c) {
+    if (frame.contacts.j[c] >= 0 && e[c] > options.eps_tol) ++bed_pairs;
+  }
+  a.pw_pp_ratio_bed =
+      bed_pairs > 0 ? static_cast<double>(a.pw.count) / static_cast<double>(bed_pairs) : kNaN;
+  a.structure = structure_statistics(bond_order(packing, options.bond_order), bulk);
   return a;
 }
 

@@ -38,6 +38,7 @@ std::string AnalysisOptions::validate() const {
     return "max_likelihood_samples must be 0 or >= min_distribution_samples";
   }
   if (!in_open_closed(jamming_pressure, 0.0, 1e-2)) return "jamming_pressure must be in (0, 1e-2]";
+  if (std::string bad = bond_order.validate(); !bad.empty()) return "bond_order: " + bad;
   if (threads < 0 || threads > 1024) return "threads must be in [0, 1024]";
   return {};
 }

@@ -144,7 +144,14 @@ Json frame_json(const FrameAnalysis& f) {
                    {"height", number(p.height)}};
   j["forces"] = {{"pp", network_json(f.pp, true)},
                  {"pw", network_json(f.pw, true)},
-                 {"pw_pp_ratio", number(f.pw_pp_ratio)}};
+                 {"pw_pp_ratio", number(f.pw_pp_ratio)},
+                 {"pw_pp_ratio_bed", number(f.pw_pp_ratio_bed)}};
+  const StructureStatistics& s = f.structure;
+  j["structure"] = {{"mean_bond_order", number(s.mean_bond_order)},
+                    {"crystal_fraction", number(s.crystal_fraction)},
+                    {"boundary_crystal_fraction", number(s.boundary_crystal_fraction)},
+                    {"bulk_particles", s.bulk_particles},
+                    {"boundary_particles", s.boundary_particles}};
   j["radii"] = {{"pp", network_json(f.pp, false)}, {"pw", network_json(f.pw, false)}};
   j["distributions"] = {{"pp_force", distribution_json(f.pp.force_fit)},
                         {"pp_free_force", distribution_json(f.pp.free_force_fit)},
@@ -221,7 +228,12 @@ std::string report_json(const Report& report) {
                      {"min_distribution_samples", o.min_distribution_samples},
                      {"max_likelihood_samples", o.max_likelihood_samples},
                      {"fit_distributions", o.fit_distributions},
-                     {"jamming_pressure", o.jamming_pressure}};
+                     {"jamming_pressure", o.jamming_pressure},
+                     {"bond_order",
+                      {{"degree", o.bond_order.degree},
+                       {"neighbours", o.bond_order.neighbours},
+                       {"bond_threshold", o.bond_order.bond_threshold},
+                       {"min_crystal_bonds", o.bond_order.min_crystal_bonds}}}};
   Json runs = Json::array();
   for (const RunAnalysis& run : report.runs) runs.push_back(run_json(run));
   j["runs"] = runs;

@@ -1,6 +1,7 @@
 # Unit tests of the analysis library (hand-made frames, synthetic series and runs).
 gcm_add_test(gcm_analysis_tests
   SOURCES
+    bond_order_test.cpp
     coordination_test.cpp
     distribution_fit_test.cpp
     laws_test.cpp

@@ -77,6 +77,12 @@ TEST(Networks, FrameAnalysisCollectsEverything) {
   EXPECT_EQ(a.pp.count, 3);
   EXPECT_EQ(a.pw.count, 2);
   EXPECT_DOUBLE_EQ(a.pw_pp_ratio, 2.0 / 3.0);
+  // Over the whole bed five pairs are mechanical: the bulk's three, (1,5) and (3,6).
+  EXPECT_DOUBLE_EQ(a.pw_pp_ratio_bed, 2.0 / 5.0);
+  // Eight particles have no 12-neighbourhood: no bond order, nothing crystal-like.
+  EXPECT_TRUE(std::isnan(a.structure.mean_bond_order));
+  EXPECT_EQ(a.structure.bulk_particles, 6);
+  EXPECT_DOUBLE_EQ(a.structure.boundary_crystal_fraction, 0.0);
   EXPECT_DOUBLE_EQ(a.pp.mean_force, 2.0);
   EXPECT_DOUBLE_EQ(a.pw.mean_radius, 0.65);
   // The sub-threshold upper-punch contact still loads the punch.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gcm/analysis/binomial.hpp"
+#include "gcm/analysis/bond_order.hpp"
 #include "gcm/analysis/coordination.hpp"
 #include "gcm/analysis/distribution_fit.hpp"
 #include "gcm/analysis/histogram.hpp"
@@ -53,8 +54,13 @@ struct FrameAnalysis {
   Pressures pressure{};
   NetworkAnalysis pp{};
   NetworkAnalysis pw{};
-  /// PW count / PP count (the paper's "about 3 %"); NaN without PP contacts.
+  /// PW count / PP count, PP the bulk network; NaN without PP contacts.
   double pw_pp_ratio = 0.0;
+  /// PW count / mechanical PP contacts of the whole bed, the other reading of the paper's
+  /// "ratio between the number of each type of interaction ... 3 %"; NaN without any.
+  double pw_pp_ratio_bed = 0.0;
+  /// Bond-orientational order over the bulk and the boundary layer (bond_order.hpp).
+  StructureStatistics structure{};
 };
 
 /// Statistics (and, if options.fit_distributions and the frame converged, distribution

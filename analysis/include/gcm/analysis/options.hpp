@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "gcm/analysis/bond_order.hpp"
+
 namespace gcm::analysis {
 
 struct AnalysisOptions {
@@ -39,6 +41,10 @@ struct AnalysisOptions {
   /// reach about 1e-4 above rho_c, five orders of magnitude above the solver's force floor.
   /// (0, 1e-2]
   double jamming_pressure = 1e-7;
+
+  /// The bond-orientational order of each frame (bond_order.hpp): l, k and the
+  /// crystal-like criterion.
+  BondOrderOptions bond_order{};
 
   /// Worker threads for the per-frame statistics; 0 = all cores. [0, 1024]
   int threads = 0;
