@@ -663,32 +663,35 @@ def check_wall_effect(report, finding):
 def check_ratio(report, finding):
     res = Result()
     target = finding_number(finding, "ratio")
-    res.lines.append(f"Criterion: the mean over the jammed frames of forces.pw_pp_ratio (PW "
-                     f"count / PP count) within {pct(target, 0)} ± 0.5 % (the paper's one digit), "
-                     f"and \"almost constant\": (max − min) / mean <= {pct(RATIO_CONSTANT, 0)}. "
-                     "The report's PP network is bulk-only and PW holds every wall contact "
-                     "(docs/report-format.md), as in the paper; in a small bed most particles "
-                     "are near a wall, so the ratio is much larger there.")
+    res.lines.append(f"Criterion: the mean over the jammed frames of PW count / PP count within "
+                     f"{pct(target, 0)} ± 0.5 % (the paper's one digit), and \"almost constant\": "
+                     f"(max − min) / mean <= {pct(RATIO_CONSTANT, 0)}. The paper's \"ratio "
+                     "between the number of each type of interaction\" has two readings, both "
+                     "checked: PP the bulk network of the distributions (forces.pw_pp_ratio) or "
+                     "every mechanical pair contact of the bed (forces.pw_pp_ratio_bed); PW is "
+                     "every mechanical wall contact in both. In a small bed most particles are "
+                     "near a wall, so either ratio is much larger there.")
     rows = []
     for run in needs_runs(res, report, ("hertz", "nonlocal")):
-        ratios = [(f["relative_density"], get(f, "forces", "pw_pp_ratio"))
-                  for f in jammed_frames(run)]
-        ratios = [(r, v) for r, v in ratios if is_number(v)]
-        if not ratios:
-            res.part(CANNOT, run_name(run), "forces.pw_pp_ratio in jammed frames")
-            rows.append([run_name(run), "—", "—", "—", CANNOT])
-            continue
-        values = [v for _, v in ratios]
-        mean = sum(values) / len(values)
-        variation = (max(values) - min(values)) / mean if mean else None
-        level = abs(mean - target) <= 0.005
-        constant = variation is not None and variation <= RATIO_CONSTANT
-        verdict = AGREES if level and constant else DISAGREES
-        res.part(verdict, run_name(run))
-        rows.append([run_name(run), f"{pct(mean, 2)}", f"{pct(min(values), 2)} – {pct(max(values), 2)}",
-                     "—" if variation is None else f"{pct(variation, 0)}", verdict])
-    res.lines += [""] + table(["run", "mean PW/PP", "range", "(max − min) / mean", "verdict"],
-                              rows)
+        for key, reading in (("pw_pp_ratio", "bulk PP"), ("pw_pp_ratio_bed", "whole-bed PP")):
+            label = f"{run_name(run)} ({reading})"
+            values = [get(f, "forces", key) for f in jammed_frames(run)]
+            values = [v for v in values if is_number(v)]
+            if not values:
+                res.part(CANNOT, label, f"forces.{key} in jammed frames")
+                rows.append([run_name(run), reading, "—", "—", "—", CANNOT])
+                continue
+            mean = sum(values) / len(values)
+            variation = (max(values) - min(values)) / mean if mean else None
+            level = abs(mean - target) <= 0.005
+            constant = variation is not None and variation <= RATIO_CONSTANT
+            verdict = AGREES if level and constant else DISAGREES
+            res.part(verdict, label)
+            rows.append([run_name(run), reading, f"{pct(mean, 2)}",
+                         f"{pct(min(values), 2)} – {pct(max(values), 2)}",
+                         "—" if variation is None else f"{pct(variation, 0)}", verdict])
+    res.lines += [""] + table(["run", "PP", "mean PW/PP", "range", "(max − min) / mean",
+                               "verdict"], rows)
     return res
 
 
@@ -1043,6 +1046,206 @@ def findings_section(report, tables):
     return table(["#", "finding", "verdict"], summary) + [""] + body, [r[2] for r in summary]
 
 
+# ----------------------------------------------------------------------------- causes
+
+WHY_DENSITIES = (0.70, 0.80, 0.90, 1.00)   # where the paper's laws and gcm's frames meet
+JAMMING_OFFSET = 0.01   # a bed unloaded this far above the paper's rho_c "jams later"
+ORDERED_FRACTION = 0.3  # a densest bulk this crystal-like is "ordered"
+
+
+def paper_parameters(tables, fit, nu):
+    """{name: value} of the paper's parameters of `fit` (coordination, pressure_punch, ...)
+    in the rows for Poisson ratio nu (Hertz rows for the coordination table)."""
+    values = {}
+    for tab in tables["tables"]:
+        for row in tab["rows"]:
+            system = row.get("system", {})
+            if system.get("poisson_ratio") != nu or system.get("law", "hertz") != "hertz":
+                continue
+            for par in row["parameters"]:
+                if par.get("fit") == fit and is_number(par.get("value")):
+                    values[par["name"]] = par["value"]
+    return values
+
+
+def nearest_frame(frames, rho):
+    return min(frames, key=lambda f: abs(f["relative_density"] - rho)) if frames else None
+
+
+def power_law(scale, base, exponent):
+    return scale * base ** exponent if base > 0 else 0.0
+
+
+def why_section(report, tables):
+    """The causes the report's own numbers show for the disagreements above."""
+    hertz = [r for r in all_runs(report) if r["law"] == "hertz"]
+    out = ["## Why gcm differs from the paper, and what would settle it", ""]
+    if not hertz:
+        return out + ["No Hertz run in the report: nothing to diagnose.", ""]
+    out += ["The report's own numbers show two properties of gcm's packings that bear on "
+            "the disagreements above: where the bed jams, and how far it orders. Neither is "
+            "a property of the contact law: the Hertz and nonlocal laws are checked against "
+            "PHYSICS.md's analytic cases in CI.", "",
+            "### A. Where the bed jams", ""]
+    rows, offsets, onset_z = [], [], []
+    for run in hertz:
+        nu = run["poisson_ratio"]
+        coordination = paper_parameters(tables, "coordination", nu)
+        jammed = jammed_frames(run)
+        last = get(run, "jamming", "last_unjammed_density")
+        first = jammed[0] if jammed else None
+        if is_number(last) and is_number(coordination.get("rho_c")):
+            offsets.append(last - coordination["rho_c"])
+        if first is not None and is_number(get(first, "coordination", "mean")):
+            onset_z.append(get(first, "coordination", "mean"))
+        rows.append([run_name(run), f"{nu:g}",
+                     "—" if not is_number(last) else f"{last:.4f}",
+                     "—" if first is None else f"{first['relative_density']:.4f}",
+                     "—" if first is None else fmt(get(first, "coordination", "mean"), 3),
+                     fmt(coordination.get("rho_c"), 4), fmt(coordination.get("Z_c"), 4)])
+    out += table(["run", "nu", "gcm: last frame without load", "gcm: first jammed frame",
+                  "gcm: Z̄ there", "paper: rho_c", "paper: Z_c"], rows)
+    later = bool(offsets) and min(offsets) > JAMMING_OFFSET
+    out += ["", "Every gcm equilibrium below the last unloaded density carries no contact "
+            "force at all: the frictionless spheres rearrange until no pair overlaps, and "
+            "the bed jams between the two densities of the table"
+            + (f", with Z̄ {'above' if min(onset_z) > 6 else 'near'} 6 at its first jammed "
+               "frame" if onset_z else "") + ". "
+            + ("Here gcm's bed carries no load " + ", ".join(f"{o:+.3f}" for o in offsets)
+               + " above the paper's rho_c, which jams with Z̄_c below 6; the paper attributes "
+               "its early jamming to its deposition (a jammed backbone, the other particles "
+               "\"locally imprisoned by their neighbours\") and cites the protocol dependence "
+               "of rho_c. Every law that holds rho_c from the coordination fit inherits the "
+               "offset: Z_c, Z_0 and theta, K_H and beta_H, kappa (the tables and findings 7 "
+               "and 12). The pressure curves differ most near the onset:"
+               if later else
+               "Here gcm's bed jams within " + f"{JAMMING_OFFSET:g}" + " of the paper's rho_c, "
+               "so the onset does not explain the pressure laws' differences:"), ""]
+    rows = []
+    for run in hertz:
+        nu = run["poisson_ratio"]
+        rho_c = paper_parameters(tables, "coordination", nu).get("rho_c")
+        punch = paper_parameters(tables, "pressure_punch", nu)
+        gcm_rho_c = get(run, "fits", "coordination", "parameters", "rho_c", "value")
+        if not (is_number(rho_c) and "K_H" in punch and "beta_H" in punch):
+            continue
+        jammed = jammed_frames(run)
+        seen = set()
+        for rho in WHY_DENSITIES:
+            frame = nearest_frame(jammed, rho)
+            if frame is None or frame["step"] in seen:
+                continue
+            seen.add(frame["step"])
+            density = frame["relative_density"]
+            sigma = get(frame, "pressure", "punch")
+            at_rho = power_law(punch["K_H"], density - rho_c, punch["beta_H"])
+            shifted = (power_law(punch["K_H"], density - gcm_rho_c, punch["beta_H"])
+                       if is_number(gcm_rho_c) else None)
+            rows.append([run_name(run), f"{density:.3f}",
+                         "—" if not is_number(sigma) else fmt(sigma / 1e6, 4),
+                         fmt(at_rho, 4),
+                         "—" if shifted is None else fmt(shifted, 4)])
+    out += table(["run", "rho", "gcm punch pressure (MPa)", "paper's law at rho (MPa)",
+                  "paper's law at rho − rho_c(gcm) (MPa)"], rows)
+    out += ["", "The last column evaluates the paper's Hertz punch law at gcm's own distance "
+            "from jamming (gcm's rho_c from its coordination fit)."
+            + (" What would settle it: the paper's initial bed, or its deposition protocol in "
+               "enough detail to rebuild it. gcm compacts a bed read from a file (`bed.method: "
+               "file`), so a bed that jams at the paper's rho_c can be compacted as it is and "
+               "the fits compared again." if later else ""), "",
+            "### B. Order: how far the bed crystallises", ""]
+    params = get(report, "parameters", "bond_order") or {}
+    degree = params.get("degree", 6)
+    rows = []
+    for run in hertz:
+        nu = run["poisson_ratio"]
+        coordination = paper_parameters(tables, "coordination", nu)
+        jammed = jammed_frames(run)
+        picks = [jammed[0]] if jammed else []
+        for rho in WHY_DENSITIES[1:]:
+            frame = nearest_frame(jammed, rho)
+            if frame is not None and frame not in picks:
+                picks.append(frame)
+        for frame in picks:
+            structure = frame.get("structure")
+            if not isinstance(structure, dict):
+                continue
+            density = frame["relative_density"]
+            paper_z = None
+            if all(k in coordination for k in ("rho_c", "Z_c", "Z_0", "theta")):
+                paper_z = coordination["Z_c"] + power_law(
+                    coordination["Z_0"], density - coordination["rho_c"], coordination["theta"])
+            rows.append([run_name(run), f"{density:.3f}",
+                         pct(structure.get("crystal_fraction"), 1)
+                         if is_number(structure.get("crystal_fraction")) else "—",
+                         pct(structure.get("boundary_crystal_fraction"), 1)
+                         if is_number(structure.get("boundary_crystal_fraction")) else "—",
+                         fmt(structure.get("mean_bond_order"), 3),
+                         fmt(get(frame, "coordination", "mean"), 3),
+                         "—" if paper_z is None else fmt(paper_z, 3),
+                         fmt(get(frame, "coordination", "binomial", "mean_neighbours"), 3)])
+    if not rows:
+        out += ["The report has no `structure` (a gcm-analyze older than the bond order).", ""]
+        return out
+    out += table(["run", "rho", "crystal-like, bulk", "crystal-like, within Gap of a wall",
+                  f"mean q{degree}, bulk", "gcm Z̄", "paper's law Z̄", "gcm N̄"], rows)
+    onset, densest, first_alpha, crystal = [], [], [], []
+    for run in hertz:
+        coordination = paper_parameters(tables, "coordination", run["poisson_ratio"])
+        jammed = jammed_frames(run)
+        if not jammed:
+            continue
+        first, last = jammed[0], jammed[-1]
+        if all(k in coordination for k in ("rho_c", "Z_c", "Z_0", "theta")):
+            z = get(first, "coordination", "mean")
+            law = coordination["Z_c"] + power_law(coordination["Z_0"],
+                                                  first["relative_density"] - coordination["rho_c"],
+                                                  coordination["theta"])
+            if is_number(z):
+                onset.append(f"{fmt_signed(z - law, 2)} ({run_name(run)})")
+        for frame, into in ((first, first_alpha), (last, densest)):
+            alpha = dist_parameter(frame, "pp_force", "alpha")
+            if alpha is not None:
+                into.append(f"{fmt(alpha[0], 3)} at rho {frame['relative_density']:.3f} "
+                            f"({run_name(run)})")
+        if is_number(get(last, "structure", "crystal_fraction")):
+            crystal.append(get(last, "structure", "crystal_fraction"))
+    out += ["", f"Crystal-like particles by Steinhardt's q{degree} and ten Wolde's bond "
+            "criterion (docs/report-format.md, structure; perfect FCC has q6 = 0.575 and HCP "
+            "0.485, every particle crystal-like; an ideal gas about 0.28)."]
+    if not crystal or max(crystal) < ORDERED_FRACTION:
+        out[-1] += (f" The bulk stays mostly amorphous (at most {pct(max(crystal or [0]), 0)} "
+                    "crystal-like at the densest frame), so ordering does not explain the "
+                    "differences here.")
+        return out + [""]
+    out[-1] += (" Monodisperse frictionless spheres between flat walls order under "
+                "compaction: the layers at the walls first, then the bulk. "
+                + (f"At the first jammed frame, where the bulk is still amorphous, gcm's Z̄ "
+                   f"minus the paper's law is {', '.join(onset)}; the two part as the crystal "
+                   "grows. " if onset else "")
+                + "A crystal's first shell has 12 spheres, so Z̄ climbs towards 12 where the "
+                "paper's law stays near 9.6, and N̄ saturates at 12. Hence the steep "
+                "coordination law (Z_0, theta), a neighbours law N̄ − N_c = N_0 (Z̄ − "
+                "Z_c)^epsilon (convex: epsilon above 1) that cannot fit a saturating N̄ "
+                "(finding 11), and an ordering that reaches beyond two radii from the walls "
+                "(finding 3). "
+                + (f"At the densest frame alpha_PP is {', '.join(densest)} (2 is Gaussian; "
+                   "above 2 the tails are lighter), which may be the ordering too. "
+                   if densest else "")
+                + "Findings 5, 8 and 10 are not diagnosed "
+                "here; finding 5 fails on the onset side as well"
+                + (f" (alpha_PP {', '.join(first_alpha)} at the first jammed frame)"
+                   if first_alpha else "")
+                + ". The paper's Z̄ of about 9.6 at rho = 1 suggests that its bed stayed "
+                "amorphous; it names crystallisation only as a known tendency of monodisperse "
+                "systems. What would settle it: the bond order of the paper's frames; and gcm "
+                "runs of beds that cannot crystallise (a narrow polydispersity, "
+                "`particles.radius`), which separate what the ordering does to these "
+                "statistics from what the contact law does.")
+    out.append("")
+    return out
+
+
 # ----------------------------------------------------------------------------- document
 
 def runs_section(report, tables):
@@ -1120,6 +1323,7 @@ def render(report, tables, title, preamble):
             "their intervals treat frames as independent (they are not: consecutive frames "
             "share their particles), so they are optimistic.", ""]
     out += findings
+    out += why_section(report, tables)
     while out and out[-1] == "":
         out.pop()
     return "\n".join(out) + "\n"
