@@ -1224,11 +1224,12 @@ def why_section(report, tables):
                    f"minus the paper's law is {', '.join(onset)}; the two part as the crystal "
                    "grows. " if onset else "")
                 + "A crystal's first shell has 12 spheres, so Z̄ climbs towards 12 where the "
-                "paper's law stays near 9.6, and N̄ saturates at 12. Hence the steep "
-                "coordination law (Z_0, theta), a neighbours law N̄ − N_c = N_0 (Z̄ − "
-                "Z_c)^epsilon (convex: epsilon above 1) that cannot fit a saturating N̄ "
-                "(finding 11), and an ordering that reaches beyond two radii from the walls "
-                "(finding 3). "
+                "paper's law stays near 9.6, and N̄ saturates at 12. The ordering thus "
+                "contributes to the steep coordination law (Z_0, theta), to a neighbours law "
+                "N̄ − N_c = N_0 (Z̄ − Z_c)^epsilon (convex: epsilon above 1) that cannot fit a "
+                "saturating N̄ (finding 11), and to a wall effect that reaches beyond two radii "
+                "(finding 3). It need not be all of it: this report cannot tell how far an "
+                "amorphous gcm bed would exceed the paper's Z̄ (see the last sentence). "
                 + (f"At the densest frame alpha_PP is {', '.join(densest)} (2 is Gaussian; "
                    "above 2 the tails are lighter), which may be the ordering too. "
                    if densest else "")
