@@ -259,12 +259,24 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
         progress.message(reason);
         return 1;
       }
+      // PHYSICS.md ("which pairs"): a pair that becomes active at the cut-off must be
+      // reported; its force depends on the neighbour skin.
+      if (report.reach.beyond_reach > 0) {
+        progress.message(fmt::format(
+            "warning: step {}: {} active contacts have gaps beyond the nonlocal reach "
+            "(law.near_gap = {} R; deepest closed gap {:.3g} R): their forces depend on the "
+            "neighbour skin; rerun with a larger law.near_gap",
+            step, report.reach.beyond_reach, config.law.nonlocal.near_gap,
+            report.reach.deepest_gap / packing.radii.mean()));
+      }
       if (step % config.output.every == 0 || step == steps) {
         record_frame(*run, next,
                      io::FrameStatistics{.iterations = equilibrium.iterations,
                                          .nonlocal_iterations = equilibrium.nonlocal_iterations,
                                          .linear_iterations = equilibrium.linear_iterations,
                                          .relaxation_iterations = equilibrium.relaxation_iterations,
+                                         .beyond_reach_contacts = report.reach.beyond_reach,
+                                         .deepest_closed_gap = report.reach.deepest_gap,
                                          .seconds = report.seconds},
                      vtk, materials);
       }

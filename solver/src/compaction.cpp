@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "gcm/core/error.hpp"
 #include "gcm/solver/hertz.hpp"
@@ -162,6 +163,20 @@ Frame initial_frame(const Packing& packing, const Die& die, const ContactLaw& la
   return frame;
 }
 
+ReachUse reach_use(const ContactNetwork& network, std::span<const double> nonlocal, double reach) {
+  if (nonlocal.size() != static_cast<std::size_t>(network.size())) {
+    throw std::invalid_argument("reach_use: one gNL per contact expected");
+  }
+  ReachUse use;
+  for (int c = 0; c < network.size(); ++c) {
+    const double gap = network.gap[c];
+    if (!(gap < 0.0 && gap + nonlocal[c] > 0.0)) continue;
+    use.deepest_gap = std::max(use.deepest_gap, -gap);
+    if (gap < -reach) ++use.beyond_reach;
+  }
+  return use;
+}
+
 bool compaction_step(const Frame& previous, const std::vector<Material>& materials, double z_upper,
                      const ContactLaw& law, const CompactionOptions& compaction,
                      const EquilibriumOptions& equilibrium, Frame& next, StepReport& report,
@@ -205,6 +220,7 @@ bool compaction_step(const Frame& previous, const std::vector<Material>& materia
     report.upper_punch_force = state.mechanics.upper_punch_force;
     report.lower_punch_force = state.mechanics.lower_punch_force;
     report.die_wall_force = state.mechanics.die_wall_force;
+    report.reach = reach_use(state.network, state.nonlocal, law.reach(packing.radii.mean()));
     report.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return true;

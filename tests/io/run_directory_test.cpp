@@ -42,6 +42,8 @@ void commit_steps(RunDirectory& run, std::initializer_list<int> steps) {
                                           .nonlocal_iterations = 100 + step,
                                           .linear_iterations = 1000 + step,
                                           .relaxation_iterations = 10000 + step,
+                                          .beyond_reach_contacts = step,
+                                          .deepest_closed_gap = 0.25 * step,
                                           .seconds = 0.5 * step});
   }
 }
@@ -128,6 +130,8 @@ TEST(RunDirectory, CommittedFramesAreRecordedAndReadBack) {
   EXPECT_EQ(record.nonlocal_iterations, 105);
   EXPECT_EQ(record.linear_iterations, 1005);
   EXPECT_EQ(record.relaxation_iterations, 10005);
+  EXPECT_EQ(record.beyond_reach_contacts, 5);
+  EXPECT_EQ(record.deepest_closed_gap, 1.25);
   EXPECT_EQ(record.residual, frame.residual);
   EXPECT_TRUE(record.converged);
   EXPECT_EQ(record.seconds, 2.5);
@@ -237,6 +241,10 @@ TEST(RunManifest, MalformedOrMismatchedRunJsonIsAnInputError) {
        "run.json: frames[0].iterations: must be an integer, got 10.5"},
       {replaced(good, "\"relaxation_iterations\": 10000", "\"relaxation_iterations\": -1"),
        "run.json: frames[0].relaxation_iterations: must be >= 0, got -1"},
+      {replaced(good, "\"beyond_reach_contacts\": 0", "\"beyond_reach_contacts\": -2"),
+       "run.json: frames[0].beyond_reach_contacts: must be >= 0, got -2"},
+      {replaced(good, "\"deepest_closed_gap\": 0.0", "\"deepest_closed_gap\": -1.0"),
+       "run.json: frames[0].deepest_closed_gap: must be finite and >= 0"},
       {replaced(good, "\"frames\": [", "\"framez\": ["), "run.json: frames: missing"},
       {replaced(good, "\"die\": {", "\"die\": {\"colour\": 1, "),
        "run.json: config.die.colour: unknown key"},
@@ -249,13 +257,18 @@ TEST(RunManifest, MalformedOrMismatchedRunJsonIsAnInputError) {
   }
   // run.json files written before the CG and FIRE counts were recorded still read (and
   // resume), with the counts 0.
-  const std::string before = replaced(replaced(good, "\"linear_iterations\": 1000,", ""),
-                                      "\"relaxation_iterations\": 10000,", "");
+  const std::string before =
+      replaced(replaced(replaced(replaced(good, "\"linear_iterations\": 1000,", ""),
+                                 "\"relaxation_iterations\": 10000,", ""),
+                        "\"beyond_reach_contacts\": 0,", ""),
+               "\"deepest_closed_gap\": 0.0,", "");
   ASSERT_EQ(run_json_error(before), "");
   const RunManifest old = parse_run(before, "run.json");
   EXPECT_EQ(old.frames[0].linear_iterations, 0);
   EXPECT_EQ(old.frames[0].relaxation_iterations, 0);
   EXPECT_EQ(old.frames[1].relaxation_iterations, 10001);
+  EXPECT_EQ(old.frames[0].beyond_reach_contacts, 0);
+  EXPECT_EQ(old.frames[0].deepest_closed_gap, 0.0);
   // Machine-written: keys a later gcm adds outside the config are not errors.
   EXPECT_EQ(run_json_error(replaced(good, "\"status\"", "\"host\": \"node7\", \"status\"")), "");
   EXPECT_THROW(read_run(scratch / "absent"), InputError);

@@ -9,6 +9,7 @@ gcm_add_test(gcm_solver_tests
     nonlocal_tangent_test.cpp
     polydisperse_deposition_test.cpp
     punch_schedule_test.cpp
+    reach_use_test.cpp
   LIBS gcm::solver OpenMP::OpenMP_CXX)
 # gmres_test.cpp tests an internal header of the solver.
 target_include_directories(gcm_solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)

@@ -31,7 +31,10 @@ struct FrameStatistics {
   int nonlocal_iterations = 0;    ///< nonlocal fixed-point iterations of the step, >= 0
   int linear_iterations = 0;      ///< conjugate-gradient iterations of the step, >= 0
   int relaxation_iterations = 0;  ///< FIRE iterations of the step, >= 0
-  double seconds = 0.0;           ///< wall-clock time of the step, s, >= 0
+  /// Nonlocal law: active contacts beyond the law's reach, >= 0 (solver::ReachUse).
+  int beyond_reach_contacts = 0;
+  double deepest_closed_gap = 0.0;  ///< largest -g of an active contact, m, >= 0
+  double seconds = 0.0;             ///< wall-clock time of the step, s, >= 0
 };
 
 /// The punch and wall forces of a frame: sums of contact forces P over the contacts

@@ -45,6 +45,11 @@ struct FrameRecord {
   /// written before they were recorded).
   int linear_iterations = 0;
   int relaxation_iterations = 0;
+  /// Active contacts whose gap lies beyond the nonlocal law's reach (their force depends
+  /// on the neighbour skin: the cut-off mattered), and the largest gap -g closed by gNL,
+  /// m; both >= 0, 0 under Hertz and in run.json files written before they were recorded.
+  int beyond_reach_contacts = 0;
+  double deepest_closed_gap = 0.0;
   double residual = 0.0;   ///< as in the frame; null in JSON when not finite (read as +inf)
   bool converged = false;  ///< the equilibrium criterion was met
   double seconds = 0.0;    ///< wall-clock time of the step, s, >= 0

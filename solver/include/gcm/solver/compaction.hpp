@@ -2,6 +2,7 @@
 // The compaction protocol: the upper punch moves down in load steps; each step is a
 // static equilibrium started from an affine prediction of the previous frame.
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,19 @@
 
 namespace gcm::solver {
 
+/// How near the nonlocal law's cut-off came to mattering (PHYSICS.md, "which pairs"):
+/// the active contacts (g + gNL > 0) whose gap g < 0 was closed by gNL alone.
+struct ReachUse {
+  /// Active contacts with g < -reach: candidates only through the neighbour skin, so their
+  /// force would change with it. Non-zero means law.near_gap is too small for the state.
+  int beyond_reach = 0;
+  double deepest_gap = 0.0;  ///< largest -g of an active contact, m; 0 when none has g < 0
+};
+
+/// ReachUse of a network at gNL `nonlocal` (one value per contact) for a law of `reach`
+/// (m, ContactLaw::reach). Always zero for a local law. O(M).
+ReachUse reach_use(const ContactNetwork& network, std::span<const double> nonlocal, double reach);
+
 /// What one load step did.
 struct StepReport {
   int step = 0;                    ///< 1..N
@@ -20,6 +34,7 @@ struct StepReport {
   double upper_punch_force = 0.0;  ///< N
   double lower_punch_force = 0.0;  ///< N
   double die_wall_force = 0.0;     ///< N
+  ReachUse reach{};                ///< of the converged state
   double seconds = 0.0;            ///< wall time of the step
 };
 
