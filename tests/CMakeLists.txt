@@ -10,7 +10,10 @@ function(gcm_add_test name)
   target_compile_definitions(${name} PRIVATE GCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              GCM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gcm_set_warnings(${name})
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # ctest runs two tests at a time on two cores: OpenMP threads that spin at barriers
+  # would wait for a descheduled partner (a fine-grain determinism test took minutes).
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
 endfunction()
 
 add_subdirectory(core)

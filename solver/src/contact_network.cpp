@@ -132,7 +132,7 @@ bool ContactNetwork::needs_rebuild(const Eigen::Matrix3Xd& positions, const Die&
   // moves with one square root at the end (the same value: the root is monotonic).
   const int count = static_cast<int>(positions.cols());
   double largest = 0.0;
-  const bool parallel = count >= detail::kParallelMin;
+  const bool parallel = count >= detail::grain().parallel_min;
 #pragma omp parallel for schedule(static) reduction(max : largest) if (parallel)
   for (int p = 0; p < count; ++p) {
     largest = std::max(largest, (positions.col(p) - built_positions_.col(p)).squaredNorm());
@@ -217,7 +217,7 @@ void ContactNetwork::update(const Eigen::Matrix3Xd& positions, const Die& die) {
   // Fixed blocks of two contacts whatever the thread count; a block with a wall contact
   // (a few per cent, at the start of a particle's list) takes the scalar path.
   const int blocks = (contacts + 1) / 2;
-#pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (contacts >= detail::grain().parallel_min)
   for (int block = 0; block < blocks; ++block) {
     const int c = 2 * block;
 #if defined(__SSE2__)

@@ -126,7 +126,7 @@ std::vector<Eigen::Matrix3d> block_jacobi(const ContactNetwork& network,
   for (const auto& block : blocks) scale = std::max(scale, block.diagonal().maxCoeff());
   const double floor = scale > 0.0 ? 1e-8 * scale : 1.0;
 #pragma omp parallel for schedule(static) if (static_cast <int>(blocks.size()) >= \
-                                              detail::kParallelMin)
+                                              detail::grain().parallel_min)
   for (int p = 0; p < static_cast<int>(blocks.size()); ++p) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(blocks[p]);
     const Eigen::Vector3d inverse = eigen.eigenvalues().cwiseAbs().cwiseMax(floor).cwiseInverse();
@@ -139,7 +139,7 @@ void apply_blocks(const std::vector<Eigen::Matrix3d>& blocks, const Eigen::Vecto
                   Eigen::VectorXd& y) {
   y.resize(v.size());
 #pragma omp parallel for schedule(static) if (static_cast <int>(blocks.size()) >= \
-                                              detail::kParallelMin)
+                                              detail::grain().parallel_min)
   for (int p = 0; p < static_cast<int>(blocks.size()); ++p) {
     y.segment<3>(3 * p) = blocks[p] * v.segment<3>(3 * p);
   }
@@ -222,7 +222,7 @@ bool cap_moves(Eigen::VectorXd& step, double cap) {
 // operation (an entry of a vector, a particle), so the split does not change a bit.
 template <typename Body>
 void for_each_index(Eigen::Index count, Body&& body) {
-#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (count >= detail::grain().parallel_min)
   for (Eigen::Index i = 0; i < count; ++i) body(i);
 }
 

@@ -16,7 +16,7 @@ double Mechanics::max_net_force() const {
   const int particles = static_cast<int>(net_force.cols());
   double largest = 0.0;
   bool not_a_number = false;
-  const bool parallel = particles >= detail::kParallelMin;
+  const bool parallel = particles >= detail::grain().parallel_min;
 #pragma omp parallel for reduction(max : largest) reduction(|| : not_a_number) if (parallel)
   for (int p = 0; p < particles; ++p) {
     const double squared = net_force.col(p).squaredNorm();
@@ -69,18 +69,19 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
   const int* const second = network.second.data();
   double* const force_out = mechanics.force.data();
   double* const slope_out = mechanics.slope.data();
-  // Chunks of kChunk particles, each summing the contacts whose first particle it holds
+  // Chunks of grain().chunk particles, each summing the contacts whose first particle it holds
   // (a contiguous range, in list order). Open candidates add exact zeros, so the sums are
   // those of the closed contacts in a fixed order: the same bits whatever the skin and
   // whenever the list was rebuilt (chunks of contacts would regroup them).
   const int* const first_offset = network.first_offset.data();
-  const int chunks = (particles + detail::kChunk - 1) / detail::kChunk;
+  const int chunk_size = detail::grain().chunk;
+  const int chunks = (particles + chunk_size - 1) / chunk_size;
   std::vector<ChunkSums> partial(static_cast<std::size_t>(chunks));
-#pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (contacts >= detail::grain().parallel_min)
   for (int chunk = 0; chunk < chunks; ++chunk) {
     ChunkSums sums;
-    const int begin = first_offset[chunk * detail::kChunk];
-    const int end = first_offset[std::min(particles, (chunk + 1) * detail::kChunk)];
+    const int begin = first_offset[chunk * chunk_size];
+    const int end = first_offset[std::min(particles, (chunk + 1) * chunk_size)];
     for (int c = begin; c < end; ++c) {
       // No branch on open contacts here (about half the candidates, in no pattern a
       // predictor can learn): they add exact zeros, so the sums are the same bits.
@@ -140,7 +141,7 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
   if (stiffness == Stiffness::backbone)
     active_count = active_contact_counts(network, mechanics.force);
   if (with_stiffness) {
-#pragma omp parallel for schedule(static) if (contacts >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (contacts >= detail::grain().parallel_min)
     for (int c = 0; c < contacts; ++c) {
       const double p = mechanics.force[c];
       const double slope = mechanics.slope[c];
@@ -178,7 +179,7 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
 
   mechanics.net_force.resize(3, particles);
   mechanics.particle_stiffness.resize(particles);
-#pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (particles >= detail::grain().parallel_min)
   for (int p = 0; p < particles; ++p) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double stiffness_sum = 0.0;
@@ -197,7 +198,7 @@ void apply_hessian(const ContactNetwork& network, const Mechanics& mechanics,
                    const Eigen::VectorXd& v, Eigen::VectorXd& y) {
   const int particles = network.particle_count();
   y.resize(3 * particles);
-#pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (particles >= detail::grain().parallel_min)
   for (int p = 0; p < particles; ++p) {
     const Eigen::Vector3d vp = v.segment<3>(3 * p);
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -220,7 +221,7 @@ std::vector<Eigen::Matrix3d> hessian_diagonal_blocks(const ContactNetwork& netwo
                                                      const Mechanics& mechanics) {
   const int particles = network.particle_count();
   std::vector<Eigen::Matrix3d> diagonal(particles);
-#pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (particles >= detail::grain().parallel_min)
   for (int p = 0; p < particles; ++p) {
     Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
     for (int c : network.contacts_of(p)) {

@@ -99,7 +99,7 @@ PairList find_pairs(const Eigen::Matrix3Xd& positions, const Eigen::VectorXd& ra
 
   // Two passes (count, then fill) keep the output order independent of threads.
   std::vector<int> counts(count, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (count >= detail::kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) if (count >= detail::grain().parallel_min)
   for (int i = 0; i < count; ++i) {
     int n = 0;
     for_each_partner(grid, positions, radii, extra, i, [&](int) { ++n; });
@@ -107,7 +107,7 @@ PairList find_pairs(const Eigen::Matrix3Xd& positions, const Eigen::VectorXd& ra
   }
   for (int i = 0; i < count; ++i) list.offsets[i + 1] = list.offsets[i] + counts[i];
   list.partners.resize(list.offsets[count]);
-#pragma omp parallel for schedule(dynamic, 256) if (count >= detail::kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) if (count >= detail::grain().parallel_min)
   for (int i = 0; i < count; ++i) {
     int* out = list.partners.data() + list.offsets[i];
     int n = 0;

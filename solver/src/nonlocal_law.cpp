@@ -30,7 +30,7 @@ void NonlocalLaw::build_pairs(const ContactNetwork& network, PairCompliance& pai
   pairs.max_degree = max_degree;
   pairs.value.resize(pairs.offset[particles]);
   int clamped = 0;
-#pragma omp parallel if (particles >= detail::kParallelMin)
+#pragma omp parallel if (particles >= detail::grain().parallel_min)
   {
     // p's contact directions, one array per coordinate: the inner loop is then
     // contiguous, and the compiler vectorises its square roots and divisions.
@@ -91,7 +91,7 @@ void NonlocalLaw::build_compliance(const ContactNetwork& network, Compliance& co
   };
   coupling.contact.resize(coupling.offset[count]);
   coupling.value.resize(coupling.offset[count]);
-#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (count >= detail::grain().parallel_min)
   for (int p = 0; p < particles; ++p) {
     const std::span<const int> incident = network.contacts_of(p);
     const int size = static_cast<int>(incident.size());
@@ -135,7 +135,7 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   force.resize(count);
   at_first.resize(count);    // every contact is in its first particle's list: all written
   at_second.setZero(count);  // wall contacts have no second sum
-  const bool parallel = count >= detail::kParallelMin;
+  const bool parallel = count >= detail::grain().parallel_min;
   // T(gNL) = A P(g + gNL), particle by particle: the pair (a, b) at p adds C_p(a, b) P_b to
   // a's sum at p and C_p(a, b) P_a to b's; a contact's image is its first end's sum plus
   // its second's. Each (contact, end) sum has one writer, so the result is the same bits
@@ -263,7 +263,7 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
     }
     const Eigen::VectorXd weights =
         gram.topLeftCorner(history, history).colPivHouseholderQr().solve(projection);
-#pragma omp parallel for schedule(static) if (count >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (count >= detail::grain().parallel_min)
     for (int c = 0; c < count; ++c) {
       double correction = 0.0;
       for (int a = 0; a < history; ++a) correction += delta_image(c, a) * weights[a];

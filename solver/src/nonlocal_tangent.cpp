@@ -53,7 +53,7 @@ NonlocalTangent::Summary NonlocalTangent::apply(const ContactNetwork& network,
                                                 Eigen::VectorXd& y) const {
   Summary summary;
   const int active = static_cast<int>(active_.size());
-  const bool parallel = active >= detail::kParallelMin;
+  const bool parallel = active >= detail::grain().parallel_min;
   // f = D^(1/2) dg, dg the change of the overlap: normals point along the force on
   // `first`, so moving `first` along n opens the contact.
   rhs_.resize(active);
@@ -112,7 +112,7 @@ NonlocalTangent::Summary NonlocalTangent::apply(const ContactNetwork& network,
     correction_[active_[a]] = root_slope_[a] * (solution_[a] - root_slope_[a] * gap_change_[a]);
   }
   const int particles = network.particle_count();
-#pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (particles >= detail::grain().parallel_min)
   for (int p = 0; p < particles; ++p) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (int k = network.incidence_offset[p]; k < network.incidence_offset[p + 1]; ++k) {
@@ -132,7 +132,7 @@ void NonlocalTangent::angles(const ContactNetwork& network, const Mechanics& mec
   // (I_xy - d d^T) v_p / r_xy, a punch's not at all.
   const int particles = network.particle_count();
   angle_part_.assign(network.incidence.size(), 0.0);
-#pragma omp parallel for schedule(static) if (particles >= detail::kParallelMin)
+#pragma omp parallel for schedule(static) if (particles >= detail::grain().parallel_min)
   for (int p = 0; p < particles; ++p) {
     if (!options.angles_everywhere && !backbone_[p]) continue;
     const int begin = network.incidence_offset[p], end = network.incidence_offset[p + 1];

@@ -38,8 +38,9 @@ TEST(Determinism, RepeatedRunsAreBitIdentical) {
 }
 
 TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
-  // 5000 spheres: above kParallelMin (4096), so the parallel loops and chunked sums
-  // really run on two threads.
+  // 5000 spheres: above the parallel grain (4096 particles, solver/src/reduction.hpp), so
+  // the particle loops and chunked sums really run on two threads (the solver's
+  // Determinism tests reach every branch on a small bed with a finer grain).
   const ScratchDir scratch;
   const std::string config = ballistic_config(5000, 2, 3);
   const fs::path one = run(scratch.path(), "one", config, {"--threads", "1"});

@@ -2,6 +2,7 @@
 // through jamming with both laws (residual, equal punch forces, determinism).
 #include "gcm/solver/equilibrium.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -12,6 +13,7 @@
 #include "gcm/solver/contact_law.hpp"
 #include "gcm/solver/deposition.hpp"
 #include "gcm/solver/stop_request.hpp"
+#include "reduction.hpp"
 
 namespace gcm::solver {
 namespace {
@@ -240,27 +242,54 @@ Compacted compact(const Packing& bed, const Die& die, const ContactLaw& law,
   return result;
 }
 
-// Reductions are chunked in a fixed order: 1 and 2 threads give the same bits.
-TEST(Determinism, ThreadCountDoesNotChangeBits) {
+// Compacts a small bed through jamming on 1 and 2 threads, with both tangents of the
+// nonlocal law and with Hertz, and expects the same positions, contact forces and punch
+// sums bit for bit.
+void expect_thread_count_does_not_change_bits() {
   const double die_radius = 4.2 * kRadius;
   const Packing bed = test::loose_lattice(4, die_radius, 2.15, 0.06, 0.35, 3);
   const Die die = test::die_around(bed, die_radius);
-  const auto law = make_contact_law("nonlocal");
   CompactionOptions compaction;
   compaction.steps = 3;
   compaction.final_relative_density = 0.7;
-  for (bool coupled : {false, true}) {
-    std::vector<Eigen::Matrix3Xd> results;
+  for (const auto& [law_name, coupled] :
+       {std::pair{"nonlocal", false}, std::pair{"nonlocal", true}, std::pair{"hertz", false}}) {
+    const auto law = make_contact_law(law_name);
+    std::vector<Compacted> results;
     for (int threads : {1, 2}) {
       EquilibriumOptions options;
       options.threads = threads;
       options.coupled_tangent = coupled;
-      results.push_back(compact(bed, die, *law, compaction, options).frame.packing.positions);
+      results.push_back(compact(bed, die, *law, compaction, options));
     }
     omp_set_num_threads(omp_get_num_procs());
-    EXPECT_TRUE(results[0] == results[1]) << "coupled " << coupled << ": max difference "
-                                          << (results[0] - results[1]).cwiseAbs().maxCoeff();
+    const Frame &a = results[0].frame, &b = results[1].frame;
+    const std::string which = fmt::format("{}, coupled {}", law_name, coupled);
+    EXPECT_GT(a.contacts.size(), 0) << which;
+    EXPECT_TRUE(a.packing.positions == b.packing.positions)
+        << which << ": max difference "
+        << (a.packing.positions - b.packing.positions).cwiseAbs().maxCoeff();
+    EXPECT_TRUE(a.contacts.force == b.contacts.force) << which;
+    EXPECT_EQ(results[0].last_step.upper_punch_force, results[1].last_step.upper_punch_force)
+        << which;
+    EXPECT_EQ(results[0].last_step.die_wall_force, results[1].last_step.die_wall_force) << which;
   }
+}
+
+// Reductions are chunked in a fixed order: 1 and 2 threads give the same bits.
+TEST(Determinism, ThreadCountDoesNotChangeBits) {
+  expect_thread_count_does_not_change_bits();
+}
+
+// The same with a grain so fine (chunks of 8, parallel from 16 items) that this bed of
+// a few dozen spheres runs every parallel loop and sums in many chunks: with the
+// production grain those branches start at 4,096 particles or contacts.
+TEST(Determinism, ThreadCountDoesNotChangeBitsInAnyParallelBranch) {
+  struct FineGrain {
+    FineGrain() { detail::set_grain({.chunk = 8, .parallel_min = 16, .parallel_sum_min = 32}); }
+    ~FineGrain() { detail::set_grain({}); }
+  } fine;
+  expect_thread_count_does_not_change_bits();
 }
 
 // Under Hertz the skin is a performance knob only: every sum runs over the closed
