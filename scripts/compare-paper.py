@@ -1084,8 +1084,8 @@ def why_section(report, tables):
         return out + ["No Hertz run in the report: nothing to diagnose.", ""]
     out += ["The report's own numbers show two properties of gcm's packings that bear on "
             "the disagreements above: where the bed jams, and how far it orders. Neither is "
-            "a property of the contact law: the Hertz and nonlocal laws are checked against "
-            "PHYSICS.md's analytic cases in CI.", "",
+            "a property of the contact law (the Hertz and nonlocal laws are checked against "
+            "PHYSICS.md's analytic cases in CI), and neither explains every disagreement.", "",
             "### A. Where the bed jams", ""]
     rows, offsets, onset_z = [], [], []
     for run in hertz:
@@ -1221,28 +1221,24 @@ def why_section(report, tables):
     out[-1] += (" Monodisperse frictionless spheres between flat walls order under "
                 "compaction: the layers at the walls first, then the bulk. "
                 + (f"At the first jammed frame, where the bulk is still amorphous, gcm's Z̄ "
-                   f"minus the paper's law is {', '.join(onset)}; the two part as the crystal "
-                   "grows. " if onset else "")
-                + "A crystal's first shell has 12 spheres, so Z̄ climbs towards 12 where the "
-                "paper's law stays near 9.6, and N̄ saturates at 12. The ordering thus "
-                "contributes to the steep coordination law (Z_0, theta), to a neighbours law "
-                "N̄ − N_c = N_0 (Z̄ − Z_c)^epsilon (convex: epsilon above 1) that cannot fit a "
-                "saturating N̄ (finding 11), and to a wall effect that reaches beyond two radii "
-                "(finding 3). It need not be all of it: this report cannot tell how far an "
-                "amorphous gcm bed would exceed the paper's Z̄ (see the last sentence). "
+                   f"minus the paper's law is {', '.join(onset)}; the two part as the bed is "
+                   "compacted. " if onset else "")
+                + "A crystal's first shell has 12 spheres, so N̄ saturates at 12, and a "
+                "neighbours law N̄ − N_c = N_0 (Z̄ − Z_c)^epsilon that is convex (epsilon "
+                "above 1) cannot fit it (finding 11); the layers the walls order first may "
+                "also be why the wall effect reaches beyond two radii (finding 3). The "
+                "ordering is not why Z̄ and the pressure exceed the paper's laws: "
+                "reports/order-study/ compacts a 4,000-sphere bed that cannot order (radii "
+                "±10 %) beside a monodisperse one, and both reach Z̄ ≈ 11.4 at rho = 1 and "
+                "the same pressure (the cause is left open there). "
                 + (f"At the densest frame alpha_PP is {', '.join(densest)} (2 is Gaussian; "
-                   "above 2 the tails are lighter), which may be the ordering too. "
-                   if densest else "")
+                   "above 2 the tails are lighter). " if densest else "")
                 + "Findings 5, 8 and 10 are not diagnosed "
                 "here; finding 5 fails on the onset side as well"
                 + (f" (alpha_PP {', '.join(first_alpha)} at the first jammed frame)"
                    if first_alpha else "")
-                + ". The paper's Z̄ of about 9.6 at rho = 1 suggests that its bed stayed "
-                "amorphous; it names crystallisation only as a known tendency of monodisperse "
-                "systems. What would settle it: the bond order of the paper's frames; and gcm "
-                "runs of beds that cannot crystallise (a narrow polydispersity, "
-                "`particles.radius`), which separate what the ordering does to these "
-                "statistics from what the contact law does.")
+                + ". What would settle the rest: the bond order and Z̄ of the paper's own "
+                "frames.")
     out.append("")
     return out
 
