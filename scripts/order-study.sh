@@ -5,7 +5,8 @@
 # rho = 1: monodisperse (R = 0.125 mm, it orders from the walls) and uniformly
 # polydisperse R in [0.1125, 0.1375] mm (+-10 %, it stays amorphous). Simulates both
 # (resuming runs already there), analyses them with gcm-analyze into
-# reports/order-study/ (report.json, tables.md, tables.tex).
+# reports/order-study/ (report.json, tables.md, tables.tex, plots/: structure.png is the
+# crystal-like fraction against rho).
 #
 #   scripts/order-study.sh [--build DIR] [--work DIR] [--threads N]
 #
@@ -50,6 +51,6 @@ for name in "${names[@]}"; do
   }
 done
 # Relative names (cd into WORK): the report's paths are the run names.
-(cd "$work" && "$build/apps/gcm-analyze" "${names[@]}" --out "$study" --threads "$threads" \
-  --no-plots) || { echo "order-study: gcm-analyze failed" >&2; exit 1; }
-echo "order-study: wrote $study/report.json, tables.md and tables.tex"
+(cd "$work" && "$build/apps/gcm-analyze" "${names[@]}" --out "$study" --threads "$threads") ||
+  { echo "order-study: gcm-analyze failed" >&2; exit 1; }
+echo "order-study: wrote $study/report.json, tables.md, tables.tex and plots/"

@@ -43,6 +43,17 @@ std::string label(const RunAnalysis& run) {
   return fmt::format("{}, ν = {:.4g}", law, run.poisson_ratio);
 }
 
+// In a plot of every run: the run's path too when another run has its law and nu.
+std::string label(const Report& report, const RunAnalysis& run) {
+  for (const RunAnalysis& other : report.runs) {
+    if (&other != &run && other.info.law == run.info.law &&
+        other.poisson_ratio == run.poisson_ratio) {
+      return fmt::format("{} [{}]", label(run), run.info.path);
+    }
+  }
+  return label(run);
+}
+
 // One plot: its data blocks and the clauses of its plot command.
 class Plot {
  public:
@@ -193,7 +204,7 @@ Plot coordination_plot(const Report& report) {
     for (const Kind& kind : kinds) {
       plot.clause(kind.block,
                   fmt::format("using 1:2 with points pt {} lc {} title {}", kind.point_type, lc,
-                              gp_string(fmt::format("{} ({})", label(run), kind.what))));
+                              gp_string(fmt::format("{} ({})", label(report, run), kind.what))));
     }
     const FitResult& fit = run.laws.coordination;
     if (fit.ok()) {
@@ -224,8 +235,8 @@ Plot neighbours_plot(const Report& report) {
       plot.row({f.coordination.mean, f.binomial.mean_neighbours, f.binomial.p});
       z_max = std::max(z_max, f.coordination.mean);
     }
-    plot.clause(
-        data, fmt::format("using 1:2 with points pt 7 lc {} title {}", lc, gp_string(label(run))));
+    plot.clause(data, fmt::format("using 1:2 with points pt 7 lc {} title {}", lc,
+                                  gp_string(label(report, run))));
     const FitResult& fit = run.laws.neighbours;
     if (fit.ok()) {
       const int curve = plot.block("Z N_fit");
@@ -235,6 +246,31 @@ Plot neighbours_plot(const Report& report) {
                               gp_string(fmt::format("fit: N̄_c = {:.3f}, ε = {:.3f}",
                                                     fit.value("N_c"), fit.value("epsilon")))));
     }
+  }
+  return plot;
+}
+
+// How far each run has crystallised (bond_order.hpp): the crystal-like fraction of the
+// bulk and of the wall layer against rho, converged frames only.
+Plot structure_plot(const Report& report) {
+  Plot plot("structure", "Crystal-like particles (q6, 12 neighbours) against relative density");
+  plot.setting(
+      "set xlabel \"relative density ρ\"\nset ylabel \"crystal-like fraction\"\n"
+      "set yrange [0:1]");
+  key_outside_for_several_runs(plot, report, 1300);
+  for (std::size_t r = 0; r < report.runs.size(); ++r) {
+    const RunAnalysis& run = report.runs[r];
+    const int lc = static_cast<int>(r) + 1;
+    const int data = plot.block("rho crystal_fraction boundary_crystal_fraction mean_q6");
+    for (const FrameAnalysis& f : run.frames) {
+      if (!f.converged) continue;
+      plot.row({f.relative_density, f.structure.crystal_fraction,
+                f.structure.boundary_crystal_fraction, f.structure.mean_bond_order});
+    }
+    plot.clause(data, fmt::format("using 1:2 with linespoints pt 7 lc {} title {}", lc,
+                                  gp_string(label(report, run) + " (bulk)")));
+    plot.clause(data, fmt::format("using 1:3 with linespoints pt 6 dt 2 lc {} title {}", lc,
+                                  gp_string(label(report, run) + " (within Gap of a wall)")));
   }
   return plot;
 }
@@ -321,10 +357,9 @@ Plot pressure_plot(const Report& report, bool log) {
         const double x = f.relative_density - shift;
         if (f.converged && (!log || (p > 0.0 && x > 0.0))) plot.row({x, p / kMegapascal});
       }
-      plot.clause(
-          data,
-          fmt::format("using 1:2 with points pt {} lc {} title {}", punch ? 7 : 6, lc,
-                      gp_string(fmt::format("{}, {}", punch ? "punch" : "wall", label(run)))));
+      plot.clause(data, fmt::format("using 1:2 with points pt {} lc {} title {}", punch ? 7 : 6, lc,
+                                    gp_string(fmt::format("{}, {}", punch ? "punch" : "wall",
+                                                          label(report, run)))));
     }
     for (bool punch : {true, false}) {
       const FitResult& fit = punch ? run.laws.pressure_punch : run.laws.pressure_wall;
@@ -545,6 +580,7 @@ std::vector<std::string> write_plot_scripts(const Report& report, const std::fil
   std::vector<Plot> plots;
   plots.push_back(coordination_plot(report));
   plots.push_back(neighbours_plot(report));
+  plots.push_back(structure_plot(report));
   plots.push_back(pressure_plot(report, false));
   plots.push_back(pressure_plot(report, true));
   for (std::size_t r = 0; r < report.runs.size(); ++r) {

@@ -226,6 +226,7 @@ TEST(AnalyzeApp, ReportAgreesWithAnIndependentRecomputation) {
   EXPECT_TRUE(fs::exists(out / "tables.md"));
   EXPECT_TRUE(fs::exists(out / "tables.tex"));
   EXPECT_TRUE(fs::exists(out / "plots" / "coordination.gp"));
+  EXPECT_TRUE(fs::exists(out / "plots" / "structure.gp"));
   for (const auto& entry : fs::recursive_directory_iterator(out)) {
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
   }
