@@ -269,6 +269,13 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
             step, report.reach.beyond_reach, config.law.nonlocal.near_gap,
             report.reach.deepest_gap / packing.radii.mean()));
       }
+      if (report.clamped_angles > 0) {
+        progress.message(fmt::format(
+            "warning: step {}: {} nonlocal couplings have sin(theta/2) below "
+            "law.min_half_angle_sine = {} and were clamped (contacts nearly on top of each "
+            "other: deformations beyond the law's validated range)",
+            step, report.clamped_angles, config.law.nonlocal.min_half_angle_sine));
+      }
       if (step % config.output.every == 0 || step == steps) {
         record_frame(*run, next,
                      io::FrameStatistics{.iterations = equilibrium.iterations,
@@ -277,6 +284,7 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
                                          .relaxation_iterations = equilibrium.relaxation_iterations,
                                          .beyond_reach_contacts = report.reach.beyond_reach,
                                          .deepest_closed_gap = report.reach.deepest_gap,
+                                         .clamped_angles = report.clamped_angles,
                                          .seconds = report.seconds},
                      vtk, materials);
       }

@@ -176,9 +176,9 @@ FrameRecord RunDirectory::commit_frame(const Frame& frame, const FrameStatistics
   }
   if (statistics.iterations < 0 || statistics.nonlocal_iterations < 0 ||
       statistics.linear_iterations < 0 || statistics.relaxation_iterations < 0 ||
-      statistics.beyond_reach_contacts < 0 || !(statistics.deepest_closed_gap >= 0.0) ||
-      !std::isfinite(statistics.deepest_closed_gap) || !(statistics.seconds >= 0.0) ||
-      !std::isfinite(statistics.seconds)) {
+      statistics.beyond_reach_contacts < 0 || statistics.clamped_angles < 0 ||
+      !(statistics.deepest_closed_gap >= 0.0) || !std::isfinite(statistics.deepest_closed_gap) ||
+      !(statistics.seconds >= 0.0) || !std::isfinite(statistics.seconds)) {
     throw std::invalid_argument("commit_frame: statistics must be finite and >= 0");
   }
   const fs::path file = frame_path(dir_, frame.step);
@@ -199,6 +199,7 @@ FrameRecord RunDirectory::commit_frame(const Frame& frame, const FrameStatistics
                            .relaxation_iterations = statistics.relaxation_iterations,
                            .beyond_reach_contacts = statistics.beyond_reach_contacts,
                            .deepest_closed_gap = statistics.deepest_closed_gap,
+                           .clamped_angles = statistics.clamped_angles,
                            .residual = frame.residual,
                            .converged = frame.converged,
                            .seconds = statistics.seconds};

@@ -64,6 +64,7 @@ OrderedJson record_json(const FrameRecord& record) {
   json["relaxation_iterations"] = record.relaxation_iterations;
   json["beyond_reach_contacts"] = record.beyond_reach_contacts;
   json["deepest_closed_gap"] = record.deepest_closed_gap;
+  json["clamped_angles"] = record.clamped_angles;
   // JSON has no infinity: a residual that could not be measured is null.
   json["residual"] = std::isfinite(record.residual) ? OrderedJson(record.residual) : OrderedJson();
   json["converged"] = record.converged;
@@ -76,8 +77,8 @@ FrameRecord read_record(const Json& value, const JsonPath& where) {
       value, where,
       {"step", "file", "checksum", "relative_density", "z_lower", "z_upper", "upper_punch_force",
        "lower_punch_force", "wall_force", "iterations", "nonlocal_iterations", "linear_iterations",
-       "relaxation_iterations", "beyond_reach_contacts", "deepest_closed_gap", "residual",
-       "converged", "seconds"},
+       "relaxation_iterations", "beyond_reach_contacts", "deepest_closed_gap", "clamped_angles",
+       "residual", "converged", "seconds"},
       UnknownKeys::ignore);
   FrameRecord record;
   reader.read_required("step", record.step);
@@ -96,6 +97,7 @@ FrameRecord read_record(const Json& value, const JsonPath& where) {
   reader.read("relaxation_iterations", record.relaxation_iterations);
   reader.read("beyond_reach_contacts", record.beyond_reach_contacts);
   reader.read("deepest_closed_gap", record.deepest_closed_gap);
+  reader.read("clamped_angles", record.clamped_angles);
   if (const Json& residual = reader.require("residual"); residual.is_null()) {
     record.residual = std::numeric_limits<double>::infinity();
   } else {
@@ -117,6 +119,7 @@ FrameRecord read_record(const Json& value, const JsonPath& where) {
   if (record.linear_iterations < 0) reader.check("linear_iterations must be >= 0");
   if (record.relaxation_iterations < 0) reader.check("relaxation_iterations must be >= 0");
   if (record.beyond_reach_contacts < 0) reader.check("beyond_reach_contacts must be >= 0");
+  if (record.clamped_angles < 0) reader.check("clamped_angles must be >= 0");
   if (!(record.deepest_closed_gap >= 0.0) || !std::isfinite(record.deepest_closed_gap)) {
     reader.check("deepest_closed_gap must be finite and >= 0");
   }

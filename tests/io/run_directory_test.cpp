@@ -44,6 +44,7 @@ void commit_steps(RunDirectory& run, std::initializer_list<int> steps) {
                                           .relaxation_iterations = 10000 + step,
                                           .beyond_reach_contacts = step,
                                           .deepest_closed_gap = 0.25 * step,
+                                          .clamped_angles = 2 * step,
                                           .seconds = 0.5 * step});
   }
 }
@@ -132,6 +133,7 @@ TEST(RunDirectory, CommittedFramesAreRecordedAndReadBack) {
   EXPECT_EQ(record.relaxation_iterations, 10005);
   EXPECT_EQ(record.beyond_reach_contacts, 5);
   EXPECT_EQ(record.deepest_closed_gap, 1.25);
+  EXPECT_EQ(record.clamped_angles, 10);
   EXPECT_EQ(record.residual, frame.residual);
   EXPECT_TRUE(record.converged);
   EXPECT_EQ(record.seconds, 2.5);
@@ -245,6 +247,8 @@ TEST(RunManifest, MalformedOrMismatchedRunJsonIsAnInputError) {
        "run.json: frames[0].beyond_reach_contacts: must be >= 0, got -2"},
       {replaced(good, "\"deepest_closed_gap\": 0.0", "\"deepest_closed_gap\": -1.0"),
        "run.json: frames[0].deepest_closed_gap: must be finite and >= 0"},
+      {replaced(good, "\"clamped_angles\": 0", "\"clamped_angles\": -1"),
+       "run.json: frames[0].clamped_angles: must be >= 0, got -1"},
       {replaced(good, "\"frames\": [", "\"framez\": ["), "run.json: frames: missing"},
       {replaced(good, "\"die\": {", "\"die\": {\"colour\": 1, "),
        "run.json: config.die.colour: unknown key"},
@@ -255,20 +259,23 @@ TEST(RunManifest, MalformedOrMismatchedRunJsonIsAnInputError) {
     EXPECT_NE(message.find(expected), std::string::npos)
         << "message: " << message << "\nexpected: " << expected;
   }
-  // run.json files written before the CG and FIRE counts were recorded still read (and
-  // resume), with the counts 0.
-  const std::string before =
-      replaced(replaced(replaced(replaced(good, "\"linear_iterations\": 1000,", ""),
-                                 "\"relaxation_iterations\": 10000,", ""),
-                        "\"beyond_reach_contacts\": 0,", ""),
-               "\"deepest_closed_gap\": 0.0,", "");
+  // run.json files written before the CG and FIRE counts, and the cut-off and clamp
+  // counts, were recorded still read (and resume), with the counts 0 (frame 1's are not).
+  std::string before = good;
+  for (const char* key : {"\"linear_iterations\": 1000,", "\"relaxation_iterations\": 10000,",
+                          "\"beyond_reach_contacts\": 1,", "\"deepest_closed_gap\": 0.25,",
+                          "\"clamped_angles\": 2,"}) {
+    ASSERT_NE(before.find(key), std::string::npos) << key;
+    before = replaced(before, key, "");
+  }
   ASSERT_EQ(run_json_error(before), "");
   const RunManifest old = parse_run(before, "run.json");
   EXPECT_EQ(old.frames[0].linear_iterations, 0);
   EXPECT_EQ(old.frames[0].relaxation_iterations, 0);
   EXPECT_EQ(old.frames[1].relaxation_iterations, 10001);
-  EXPECT_EQ(old.frames[0].beyond_reach_contacts, 0);
-  EXPECT_EQ(old.frames[0].deepest_closed_gap, 0.0);
+  EXPECT_EQ(old.frames[1].beyond_reach_contacts, 0);
+  EXPECT_EQ(old.frames[1].deepest_closed_gap, 0.0);
+  EXPECT_EQ(old.frames[1].clamped_angles, 0);
   // Machine-written: keys a later gcm adds outside the config are not errors.
   EXPECT_EQ(run_json_error(replaced(good, "\"status\"", "\"host\": \"node7\", \"status\"")), "");
   EXPECT_THROW(read_run(scratch / "absent"), InputError);

@@ -34,6 +34,7 @@ struct FrameStatistics {
   /// Nonlocal law: active contacts beyond the law's reach, >= 0 (solver::ReachUse).
   int beyond_reach_contacts = 0;
   double deepest_closed_gap = 0.0;  ///< largest -g of an active contact, m, >= 0
+  int clamped_angles = 0;           ///< clamped compliance entries (StepReport), >= 0
   double seconds = 0.0;             ///< wall-clock time of the step, s, >= 0
 };
 

@@ -50,6 +50,9 @@ struct FrameRecord {
   /// m; both >= 0, 0 under Hertz and in run.json files written before they were recorded.
   int beyond_reach_contacts = 0;
   double deepest_closed_gap = 0.0;
+  /// Entries of the nonlocal compliance whose angle was clamped (law.min_half_angle_sine),
+  /// >= 0; 0 under Hertz and in run.json files written before it was recorded.
+  int clamped_angles = 0;
   double residual = 0.0;   ///< as in the frame; null in JSON when not finite (read as +inf)
   bool converged = false;  ///< the equilibrium criterion was met
   double seconds = 0.0;    ///< wall-clock time of the step, s, >= 0

@@ -35,7 +35,10 @@ struct StepReport {
   double lower_punch_force = 0.0;  ///< N
   double die_wall_force = 0.0;     ///< N
   ReachUse reach{};                ///< of the converged state
-  double seconds = 0.0;            ///< wall time of the step
+  /// Entries of the nonlocal compliance whose sin(theta/2) was clamped in the converged
+  /// state (law.min_half_angle_sine; PHYSICS.md: clamp and count); 0 for a local law.
+  int clamped_angles = 0;
+  double seconds = 0.0;  ///< wall time of the step
 };
 
 /// Upper punch positions z_upper[k], k = 0..N (k = 0: the bed's), m. The lower punch
