@@ -667,18 +667,20 @@ def check_ratio(report, finding):
                      f"{pct(target, 0)} ± 0.5 % (the paper's one digit), and \"almost constant\": "
                      f"(max − min) / mean <= {pct(RATIO_CONSTANT, 0)}. The paper's \"ratio "
                      "between the number of each type of interaction\" has two readings, both "
-                     "checked: PP the bulk network of the distributions (forces.pw_pp_ratio) or "
+                     "checked, and a run agrees when either does: PP the bulk network of the "
+                     "distributions (forces.pw_pp_ratio) or "
                      "every mechanical pair contact of the bed (forces.pw_pp_ratio_bed); PW is "
                      "every mechanical wall contact in both. In a small bed most particles are "
                      "near a wall, so either ratio is much larger there.")
     rows = []
     for run in needs_runs(res, report, ("hertz", "nonlocal")):
+        # Alternative readings: the run agrees when either reading does.
+        readings = []
         for key, reading in (("pw_pp_ratio", "bulk PP"), ("pw_pp_ratio_bed", "whole-bed PP")):
-            label = f"{run_name(run)} ({reading})"
             values = [get(f, "forces", key) for f in jammed_frames(run)]
             values = [v for v in values if is_number(v)]
             if not values:
-                res.part(CANNOT, label, f"forces.{key} in jammed frames")
+                readings.append(CANNOT)
                 rows.append([run_name(run), reading, "—", "—", "—", CANNOT])
                 continue
             mean = sum(values) / len(values)
@@ -686,10 +688,17 @@ def check_ratio(report, finding):
             level = abs(mean - target) <= 0.005
             constant = variation is not None and variation <= RATIO_CONSTANT
             verdict = AGREES if level and constant else DISAGREES
-            res.part(verdict, label)
+            readings.append(verdict)
             rows.append([run_name(run), reading, f"{pct(mean, 2)}",
                          f"{pct(min(values), 2)} – {pct(max(values), 2)}",
                          "—" if variation is None else f"{pct(variation, 0)}", verdict])
+        if AGREES in readings:
+            res.part(AGREES, run_name(run))
+        elif DISAGREES in readings:
+            res.part(DISAGREES, run_name(run))
+        else:
+            res.part(CANNOT, run_name(run),
+                     "forces.pw_pp_ratio or pw_pp_ratio_bed in jammed frames")
     res.lines += [""] + table(["run", "PP", "mean PW/PP", "range", "(max − min) / mean",
                                "verdict"], rows)
     return res
@@ -1106,11 +1115,30 @@ def why_section(report, tables):
     out += table(["run", "nu", "gcm: last frame without load", "gcm: first jammed frame",
                   "gcm: Z̄ there", "paper: rho_c", "paper: Z_c"], rows)
     later = bool(offsets) and min(offsets) > JAMMING_OFFSET
-    out += ["", "Every gcm equilibrium below the last unloaded density carries no contact "
-            "force at all: the frictionless spheres rearrange until no pair overlaps, and "
-            "the bed jams between the two densities of the table"
-            + (f", with Z̄ {'above' if min(onset_z) > 6 else 'near'} 6 at its first jammed "
-               "frame" if onset_z else "") + ". "
+    earlier = bool(offsets) and max(offsets) < -JAMMING_OFFSET
+    if not onset_z:
+        onset_text = ""
+    elif min(onset_z) > 6:
+        onset_text = ", with Z̄ above 6 at its first jammed frame"
+    elif max(onset_z) < 6:
+        onset_text = ", with Z̄ below 6 at its first jammed frame"
+    else:
+        onset_text = ", with Z̄ on either side of 6 at its first jammed frame"
+    if later:
+        offset_text = ""  # the long sentence below
+    elif earlier:
+        offset_text = ("Here gcm's bed jams more than " + f"{JAMMING_OFFSET:g}" + " below the "
+                       "paper's rho_c:")
+    elif offsets:
+        offset_text = ("Here gcm's bed jams within " + f"{JAMMING_OFFSET:g}" + " of the "
+                       "paper's rho_c, so the onset does not explain the pressure laws' "
+                       "differences:")
+    else:
+        offset_text = "The report does not say where the bed jams:"
+    out += ["", "Below the last unloaded density gcm's equilibria carry no load: no contact "
+            "deforms by more than eps_tol and the punch pressure stays below the report's "
+            "jamming threshold (the frictionless spheres rearrange instead); the bed jams "
+            "between the two densities of the table" + onset_text + ". "
             + ("Here gcm's bed carries no load " + ", ".join(f"{o:+.3f}" for o in offsets)
                + " above the paper's rho_c, which jams with Z̄_c below 6; the paper attributes "
                "its early jamming to its deposition (a jammed backbone, the other particles "
@@ -1118,9 +1146,7 @@ def why_section(report, tables):
                "of rho_c. Every law that holds rho_c from the coordination fit inherits the "
                "offset: Z_c, Z_0 and theta, K_H and beta_H, kappa (the tables and findings 7 "
                "and 12). The pressure curves differ most near the onset:"
-               if later else
-               "Here gcm's bed jams within " + f"{JAMMING_OFFSET:g}" + " of the paper's rho_c, "
-               "so the onset does not explain the pressure laws' differences:"), ""]
+               if later else offset_text), ""]
     rows = []
     for run in hertz:
         nu = run["poisson_ratio"]
@@ -1189,7 +1215,7 @@ def why_section(report, tables):
         return out
     out += table(["run", "rho", "crystal-like, bulk", "crystal-like, within Gap of a wall",
                   f"mean q{degree}, bulk", "gcm Z̄", "paper's law Z̄", "gcm N̄"], rows)
-    onset, densest, first_alpha, crystal = [], [], [], []
+    onset, densest, first_alpha, crystal, walls_first, onset_fails = [], [], [], [], [], []
     for run in hertz:
         coordination = paper_parameters(tables, "coordination", run["poisson_ratio"])
         jammed = jammed_frames(run)
@@ -1210,33 +1236,42 @@ def why_section(report, tables):
                             f"({run_name(run)})")
         if is_number(get(last, "structure", "crystal_fraction")):
             crystal.append(get(last, "structure", "crystal_fraction"))
+            wall = get(last, "structure", "boundary_crystal_fraction")
+            walls_first.append(is_number(wall) and wall > crystal[-1])
+        if alpha_first := dist_parameter(first, "pp_force", "alpha"):
+            onset_fails.append(alpha_first[0] >= 1.5)
     out += ["", f"Crystal-like particles by Steinhardt's q{degree} and ten Wolde's bond "
             "criterion (docs/report-format.md, structure; perfect FCC has q6 = 0.575 and HCP "
             "0.485, every particle crystal-like; an ideal gas about 0.28)."]
-    if not crystal or max(crystal) < ORDERED_FRACTION:
-        out[-1] += (f" The bulk stays mostly amorphous (at most {pct(max(crystal or [0]), 0)} "
+    if not crystal:
+        out[-1] += " The report's frames have no crystal-like fractions."
+        return out + [""]
+    if max(crystal) < ORDERED_FRACTION:
+        out[-1] += (f" The bulk stays mostly amorphous (at most {pct(max(crystal), 0)} "
                     "crystal-like at the densest frame), so ordering does not explain the "
                     "differences here.")
         return out + [""]
-    out[-1] += (" Monodisperse frictionless spheres between flat walls order under "
-                "compaction: the layers at the walls first, then the bulk. "
-                + (f"At the first jammed frame, where the bulk is still amorphous, gcm's Z̄ "
+    out[-1] += (f" The bulk orders under compaction (up to {pct(max(crystal), 0)} "
+                "crystal-like at the densest frame)"
+                + (", the layers within Gap of a wall first. " if all(walls_first) else ". ")
+                + (f"At the first jammed frame gcm's Z̄ "
                    f"minus the paper's law is {', '.join(onset)}; the two part as the bed is "
                    "compacted. " if onset else "")
                 + "A crystal's first shell has 12 spheres, so N̄ saturates at 12, and a "
                 "neighbours law N̄ − N_c = N_0 (Z̄ − Z_c)^epsilon that is convex (epsilon "
                 "above 1) cannot fit it (finding 11); the layers the walls order first may "
                 "also be why the wall effect reaches beyond two radii (finding 3). The "
-                "ordering is not why Z̄ and the pressure exceed the paper's laws: "
-                "reports/order-study/ compacts a 4,000-sphere bed that cannot order (radii "
-                "±10 %) beside a monodisperse one, and both reach Z̄ ≈ 11.4 at rho = 1 and "
-                "the same pressure (the cause is left open there). "
+                "ordering is not why Z̄ exceeds the paper's law, nor why the pressure law is "
+                "steeper (K_H, beta_H): in the order study (reports/order-study/README.md, "
+                "its own report) a 4,000-sphere bed that cannot order (radii ±10 %) and a "
+                "monodisperse one reach the same Z̄ and punch pressure at rho = 1; the cause "
+                "is left open there. "
                 + (f"At the densest frame alpha_PP is {', '.join(densest)} (2 is Gaussian; "
                    "above 2 the tails are lighter). " if densest else "")
-                + "Findings 5, 8 and 10 are not diagnosed "
-                "here; finding 5 fails on the onset side as well"
-                + (f" (alpha_PP {', '.join(first_alpha)} at the first jammed frame)"
-                   if first_alpha else "")
+                + "Findings 5, 8 and 10 are not diagnosed here"
+                + ("; finding 5 fails on the onset side as well (alpha_PP "
+                   f"{', '.join(first_alpha)} at the first jammed frame, 1.5 or more)"
+                   if onset_fails and all(onset_fails) else "")
                 + ". What would settle the rest: the bond order and Z̄ of the paper's own "
                 "frames.")
     out.append("")

@@ -140,24 +140,28 @@ StructureStatistics structure_statistics(const BondOrder& order, std::span<const
   }
   StructureStatistics s;
   double q_sum = 0.0;
-  long bulk_crystal = 0, boundary_crystal = 0;
+  long bulk_defined = 0, boundary_defined = 0, bulk_crystal = 0, boundary_crystal = 0;
   for (std::size_t i = 0; i < bulk.size(); ++i) {
+    const bool defined = !std::isnan(order.q[i]);
     if (bulk[i]) {
       ++s.bulk_particles;
+      if (!defined) continue;
+      ++bulk_defined;
       q_sum += order.q[i];
       bulk_crystal += order.crystal[i];
     } else {
       ++s.boundary_particles;
+      if (!defined) continue;
+      ++boundary_defined;
       boundary_crystal += order.crystal[i];
     }
   }
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  s.mean_bond_order = s.bulk_particles > 0 ? q_sum / s.bulk_particles : kNaN;
-  s.crystal_fraction =
-      s.bulk_particles > 0 ? static_cast<double>(bulk_crystal) / s.bulk_particles : kNaN;
-  s.boundary_crystal_fraction = s.boundary_particles > 0
-                                    ? static_cast<double>(boundary_crystal) / s.boundary_particles
-                                    : kNaN;
+  auto ratio = [](double part, long whole) {
+    return whole > 0 ? part / static_cast<double>(whole) : std::numeric_limits<double>::quiet_NaN();
+  };
+  s.mean_bond_order = ratio(q_sum, bulk_defined);
+  s.crystal_fraction = ratio(static_cast<double>(bulk_crystal), bulk_defined);
+  s.boundary_crystal_fraction = ratio(static_cast<double>(boundary_crystal), boundary_defined);
   return s;
 }
 

@@ -253,7 +253,10 @@ Plot neighbours_plot(const Report& report) {
 // How far each run has crystallised (bond_order.hpp): the crystal-like fraction of the
 // bulk and of the wall layer against rho, converged frames only.
 Plot structure_plot(const Report& report) {
-  Plot plot("structure", "Crystal-like particles (q6, 12 neighbours) against relative density");
+  const BondOrderOptions& order = report.options.bond_order;
+  Plot plot("structure", fmt::format("Crystal-like particles (q{}, {} neighbours) against "
+                                     "relative density",
+                                     order.degree, order.neighbours));
   plot.setting(
       "set xlabel \"relative density ρ\"\nset ylabel \"crystal-like fraction\"\n"
       "set yrange [0:1]");

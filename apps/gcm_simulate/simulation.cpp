@@ -271,7 +271,8 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
       }
       if (report.clamped_angles > 0) {
         progress.message(fmt::format(
-            "warning: step {}: {} nonlocal couplings have sin(theta/2) below "
+            "warning: step {}: {} nonlocal compliance entries (two per pair of contacts) have "
+            "sin(theta/2) below "
             "law.min_half_angle_sine = {} and were clamped (contacts nearly on top of each "
             "other: deformations beyond the law's validated range)",
             step, report.clamped_angles, config.law.nonlocal.min_half_angle_sine));

@@ -221,9 +221,9 @@ bool compaction_step(const Frame& previous, const std::vector<Material>& materia
     report.lower_punch_force = state.mechanics.lower_punch_force;
     report.die_wall_force = state.mechanics.die_wall_force;
     report.reach = reach_use(state.network, state.nonlocal, law.reach(packing.radii.mean()));
-    Compliance compliance;
-    law.build_compliance(state.network, compliance);
-    report.clamped_angles = compliance.clamped;
+    // One fixed-point solve from the solution, on a copy: the count, not new bits.
+    std::vector<double> nonlocal = state.nonlocal;
+    report.clamped_angles = law.solve_nonlocal(state.network, nonlocal).clamped_angles;
     report.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return true;

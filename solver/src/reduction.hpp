@@ -4,6 +4,7 @@
 // threads (DESIGN.md: determinism).
 #include <Eigen/Core>
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 namespace gcm::solver::detail {
@@ -37,6 +38,9 @@ inline const Grain& grain() {
 // Tests only, between solves (not thread-safe). The chunk changes the round-off of every
 // sum, so results match the defaults' only to round-off.
 inline void set_grain(const Grain& grain) {
+  if (grain.chunk < 1 || grain.parallel_min < 1 || grain.parallel_sum_min < 1) {
+    throw std::invalid_argument("set_grain: every grain must be at least 1");
+  }
   grain_storage() = grain;
 }
 

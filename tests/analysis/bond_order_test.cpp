@@ -153,7 +153,7 @@ TEST(BondOrder, TooFewParticlesHaveNoNeighbourhood) {
   const StructureStatistics s = structure_statistics(order, std::vector<char>(12, 0));
   EXPECT_TRUE(std::isnan(s.mean_bond_order));
   EXPECT_TRUE(std::isnan(s.crystal_fraction));
-  EXPECT_DOUBLE_EQ(s.boundary_crystal_fraction, 0.0);
+  EXPECT_TRUE(std::isnan(s.boundary_crystal_fraction));  // undefined, not 0 % crystal-like
 }
 
 TEST(BondOrder, RejectsBadOptionsAndSizes) {

@@ -82,7 +82,7 @@ TEST(Networks, FrameAnalysisCollectsEverything) {
   // Eight particles have no 12-neighbourhood: no bond order, nothing crystal-like.
   EXPECT_TRUE(std::isnan(a.structure.mean_bond_order));
   EXPECT_EQ(a.structure.bulk_particles, 6);
-  EXPECT_DOUBLE_EQ(a.structure.boundary_crystal_fraction, 0.0);
+  EXPECT_TRUE(std::isnan(a.structure.crystal_fraction));
   EXPECT_DOUBLE_EQ(a.pp.mean_force, 2.0);
   EXPECT_DOUBLE_EQ(a.pw.mean_radius, 0.65);
   // The sub-threshold upper-punch contact still loads the punch.

@@ -260,7 +260,8 @@ TEST(RunManifest, MalformedOrMismatchedRunJsonIsAnInputError) {
         << "message: " << message << "\nexpected: " << expected;
   }
   // run.json files written before the CG and FIRE counts, and the cut-off and clamp
-  // counts, were recorded still read (and resume), with the counts 0 (frame 1's are not).
+  // counts, were recorded still read (and resume), with the counts 0 (frame 1 is the one that had
+  // non-zero ones).
   std::string before = good;
   for (const char* key : {"\"linear_iterations\": 1000,", "\"relaxation_iterations\": 10000,",
                           "\"beyond_reach_contacts\": 1,", "\"deepest_closed_gap\": 0.25,",

@@ -44,12 +44,15 @@ struct BondOrder {
 };
 
 /// q_l and the crystal-like particles of a packing. Throws std::invalid_argument on
-/// invalid options. O(N k (log N + l)) time, O(N l) memory.
+/// invalid options. O(N k (log N + l^2)) time (GSL fills the whole l' <= l table),
+/// O(N (k + l)) memory.
 BondOrder bond_order(const Packing& packing, const BondOrderOptions& options);
 
 struct StructureStatistics {
-  double mean_bond_order = 0.0;            ///< mean q_l over the bulk; NaN without bulk
-  double crystal_fraction = 0.0;           ///< crystal-like fraction of the bulk; NaN without
+  // Over the particles with a defined q_l (all of them unless the packing has no more
+  // than k particles); NaN when there is none.
+  double mean_bond_order = 0.0;            ///< mean q_l over the bulk
+  double crystal_fraction = 0.0;           ///< crystal-like fraction of the bulk
   double boundary_crystal_fraction = 0.0;  ///< the same over the others (within Gap of a wall)
   int bulk_particles = 0;
   int boundary_particles = 0;
