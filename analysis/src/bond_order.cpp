@@ -71,6 +71,7 @@ BondOrder bond_order(const Packing& packing, const BondOrderOptions& options) {
   std::vector<std::size_t> found(k + 1);
   std::vector<double> distance2(k + 1);
   const std::size_t row = gsl_sf_legendre_array_index(l, 0);
+  std::vector<double> norm(n);  // |q_l.(i)| over m = -l ... l, for the bonds below
   for (std::size_t i = 0; i < n; ++i) {
     const double query[3] = {packing.positions(0, static_cast<Eigen::Index>(i)),
                              packing.positions(1, static_cast<Eigen::Index>(i)),
@@ -106,18 +107,11 @@ BondOrder bond_order(const Packing& packing, const BondOrderOptions& options) {
       q[m] /= static_cast<double>(k);
       norm2 += (m == 0 ? 1.0 : 2.0) * std::norm(q[m]);
     }
-    order.q[i] = std::sqrt(4.0 * std::numbers::pi / (2.0 * options.degree + 1.0) * norm2);
+    norm[i] = std::sqrt(norm2);
+    order.q[i] = std::sqrt(4.0 * std::numbers::pi / (2.0 * options.degree + 1.0)) * norm[i];
   }
 
   // Crystal-like bonds from the normalised q_l. vectors.
-  std::vector<double> norm(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    double norm2 = 0.0;
-    for (std::size_t m = 0; m <= l; ++m) {
-      norm2 += (m == 0 ? 1.0 : 2.0) * std::norm(qlm[i * width + m]);
-    }
-    norm[i] = std::sqrt(norm2);
-  }
   for (std::size_t i = 0; i < n; ++i) {
     int bonds = 0;
     for (std::size_t b = 0; b < k; ++b) {
