@@ -3,13 +3,16 @@
 # spheres, Hertz and nonlocal, the paper's material (R 0.125 mm, E 7 GPa, nu 0.35) in a
 # die scaled so that every bed has the aspect of the paper's (40,000 spheres, 10 mm).
 # Writes a Markdown table to stdout (and the runs under $OUT, default /tmp/gcm-macro).
-# Usage: bench/macro.sh [SIZES...]   e.g. bench/macro.sh 5000 10000 40000
+# Usage: [LAWS="hertz nonlocal"] [THREADS=0] [SIMULATE=binary] bench/macro.sh [SIZES...]
+#   e.g. LAWS=nonlocal THREADS=1 bench/macro.sh 5000   (THREADS 0: all cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-/tmp/gcm-macro}
 sizes=("$@")
 ((${#sizes[@]})) || sizes=(5000 10000 40000)
-simulate=build/release/apps/gcm-simulate
+read -r -a laws <<< "${LAWS:-hertz nonlocal}"
+threads=${THREADS:-0}
+simulate=${SIMULATE:-build/release/apps/gcm-simulate}
 [[ -x $simulate ]] || { echo "build the release preset first" >&2; exit 1; }
 command -v /usr/bin/time >/dev/null || { echo "needs /usr/bin/time (apt-get install time)" >&2; exit 1; }
 mkdir -p "$out"
@@ -17,13 +20,13 @@ echo "| spheres | law | status | wall time (s) | s/step | Newton/step | CG/step 
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for n in "${sizes[@]}"; do
   diameter=$(python3 -c "print(0.01 * ($n / 40000) ** (1 / 3))")
-  for law in hertz nonlocal; do
+  for law in "${laws[@]}"; do
     name="$out/$law-$n"
     cat > "$name.json" <<JSON
 {"particles": {"count": $n, "radius": 1.25e-4,
                "materials": [{"young_modulus": 7.0e9, "poisson_ratio": 0.35}]},
  "die": {"diameter": $diameter}, "bed": {"method": "ballistic", "seed": 1},
- "law": {"type": "$law"}, "compaction": {"steps": 125, "final_relative_density": 1.0}}
+ "law": {"type": "$law"}, "compaction": {"steps": 125, "final_relative_density": 1.0}, "solver": {"threads": $threads}}
 JSON
     rm -rf "$name"
     /usr/bin/time -v "$simulate" --config "$name.json" --out "$name" --quiet 2> "$name.time" || true

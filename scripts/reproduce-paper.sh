@@ -7,7 +7,7 @@
 # reports/paper/COMPARISON.md.
 #
 #   scripts/reproduce-paper.sh [--runs DIR] [--threads N] [--build DIR] [--out DIR]
-#                              [--skip-jamming] [--no-simulate] [--no-plots]
+#                              [--skip-jamming] [--spheres N] [--no-simulate] [--no-plots]
 #
 # COST: HOURS PER RUN. With --skip-jamming the Hertz runs took 2.75 hours (nu = 0.35) and
 # 3.1 hours (nu = 0.45) of frame seconds (bench/RESULTS.md, rounds 12-13); the uniform
@@ -47,6 +47,12 @@
 #   --out DIR       where the report and COMPARISON.md go (default reports/paper)
 #   --skip-jamming  the -skip configs, in run directories RUNS/NAME-skip (a protocol
 #                   variant: COMPARISON.md says so)
+#   --spheres N     the same study with N spheres instead of 40,000 (100 to 1,000,000): the
+#                   configs are the paper's with particles.count N and the die scaled by
+#                   (N / 40,000)^(1/3), which keeps the bed's aspect; they are written to
+#                   RUNS/configs/ and COMPARISON.md says so; default --out reports/paper-N.
+#                   A finite-size check, not the paper's scale (bench/RESULTS.md, round 17,
+#                   has the times of 10,000-sphere runs)
 #   --no-simulate   analyse and compare the runs already in RUNS (complete or not)
 #   --no-plots      gcm-analyze --no-plots (no gnuplot needed)
 #
@@ -62,14 +68,20 @@ usage() {  # the header above; --help: stdout, exit 0; bad usage: stderr, exit 2
   exit "$1"
 }
 
-runs=/tmp/gcm-paper build="" out="" threads="" simulate=1 plots=1 variant=""
+runs=/tmp/gcm-paper build="" out="" threads="" simulate=1 plots=1 variant="" spheres=40000
+# The value of option $1 (exit 2 when it has none).
+value() {
+  [[ $# -ge 2 && -n $2 ]] || { echo "reproduce-paper: $1 needs a value" >&2; exit 2; }
+  echo "$2"
+}
 while (($#)); do
   case $1 in
-    --runs) runs=${2:?--runs needs a DIR}; shift ;;
-    --threads) threads=${2:?--threads needs N}; shift ;;
-    --build) build=${2:?--build needs a DIR}; shift ;;
-    --out) out=${2:?--out needs a DIR}; shift ;;
+    --runs) runs=$(value "$@"); shift ;;
+    --threads) threads=$(value "$@"); shift ;;
+    --build) build=$(value "$@"); shift ;;
+    --out) out=$(value "$@"); shift ;;
     --skip-jamming) variant=-skip ;;
+    --spheres) spheres=$(value "$@"); shift ;;
     --no-simulate) simulate=0 ;;
     --no-plots) plots=0 ;;
     -h | --help) usage 0 ;;
@@ -79,11 +91,17 @@ while (($#)); do
 done
 threads=${threads:-$(nproc)}
 [[ $threads =~ ^[1-9][0-9]*$ ]] || { echo "reproduce-paper: --threads: expected a whole number >= 1" >&2; exit 2; }
+[[ $spheres =~ ^[1-9][0-9]{2,6}$ ]] && ((spheres <= 1000000)) || {
+  echo "reproduce-paper: --spheres: expected a whole number from 100 to 1000000" >&2
+  exit 2
+}
 # OpenMP threads spin while they wait, which wastes shared cores (README "Performance notes").
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 build=$(realpath -m "${build:-$root/build/release}")
 runs=$(realpath -m "$runs")
-out=$(realpath -m "${out:-$root/reports/paper}")
+default_out=$root/reports/paper
+((spheres == 40000)) || default_out=$root/reports/paper-$spheres
+out=$(realpath -m "${out:-$default_out}")
 simulate_exe=$(realpath -m "${GCM_SIMULATE:-$build/apps/gcm-simulate}")
 analyze_exe=$(realpath -m "${GCM_ANALYZE:-$build/apps/gcm-analyze}")
 python=${PYTHON:-python3}
@@ -99,8 +117,10 @@ command -v "$python" >/dev/null || {
 }
 
 # The runs, Hertz first (the cheaper ones, and the nonlocal pressure fits hold their K_H,
-# beta_H): configs data/configs/paper-NAME.json, run directories RUNS/NAME (NAME ending
-# in -skip with --skip-jamming).
+# beta_H): configs data/configs/paper-NAME.json (scaled copies in RUNS/configs with
+# --spheres), run directories RUNS/NAME (NAME ending in -skip with --skip-jamming).
+configs=$root/data/configs
+((spheres == 40000)) || configs=$runs/configs
 names=()
 for law_nu in hertz-nu035 hertz-nu045 nonlocal-nu035 nonlocal-nu045; do
   name=$law_nu$variant
@@ -109,6 +129,20 @@ for law_nu in hertz-nu035 hertz-nu045 nonlocal-nu035 nonlocal-nu045; do
     echo "reproduce-paper: no config $root/data/configs/paper-$name.json" >&2
     exit 2
   }
+  if ((spheres != 40000 && simulate)); then
+    mkdir -p "$configs"
+    # The die as bench/macro.sh scales it, so that its runs resume here.
+    "$python" - "$root/data/configs/paper-$name.json" "$configs/paper-$name.json" "$spheres" <<'PY' || exit 2
+import json, sys
+source, target, spheres = sys.argv[1], sys.argv[2], int(sys.argv[3])
+config = json.load(open(source))
+config["die"]["diameter"] *= (spheres / config["particles"]["count"]) ** (1 / 3)
+config["particles"]["count"] = spheres
+with open(target, "w") as out:
+    json.dump(config, out, indent=1)
+    out.write("\n")
+PY
+  fi
 done
 
 start=$SECONDS
@@ -116,7 +150,7 @@ failed=()
 if ((simulate)); then
   mkdir -p "$runs"
   for name in "${names[@]}"; do
-    config=$root/data/configs/paper-$name.json
+    config=$configs/paper-$name.json
     resume=()
     [[ -d $runs/$name ]] && resume=(--resume)
     echo "reproduce-paper: simulating $name ($config, $threads thread(s)${resume:+, resumed})"
@@ -158,11 +192,23 @@ echo "reproduce-paper: analysed in $((SECONDS - analysis_start)) s"
 
 preamble=$(mktemp)
 trap 'rm -f -- "$preamble"' EXIT
-cat >"$preamble" <<'EOF'
+title="gcm at the paper's scale (40,000 spheres) against the paper's tables"
+if ((spheres == 40000)); then
+  cat >"$preamble" <<'EOF'
 Generated by `scripts/reproduce-paper.sh`: the four runs of `data/configs/paper-*.json`
 (40,000 spheres, the paper's configuration), analysed by gcm-analyze into `report.json`
 beside this file, compared with the paper's numbers in `data/paper/tables.json`.
 EOF
+else
+  title="gcm with $spheres spheres (the paper's bed scaled down) against the paper's tables"
+  cat >"$preamble" <<EOF
+Generated by \`scripts/reproduce-paper.sh --spheres $spheres\`: the four runs of
+\`data/configs/paper-*.json\` with $spheres spheres instead of 40,000 and the die scaled by
+($spheres / 40,000)^(1/3), the same aspect in a smaller bed: a finite-size check, not the
+paper's scale. Analysed by gcm-analyze into \`report.json\` beside this file, compared with
+the paper's numbers in \`data/paper/tables.json\`.
+EOF
+fi
 if [[ -n $variant ]]; then
   cat >>"$preamble" <<'EOF'
 
@@ -173,7 +219,7 @@ after it is not the uniform schedule's.
 EOF
 fi
 "$python" "$root/scripts/compare-paper.py" "$out/report.json" "$root/data/paper/tables.json" \
-  --title "gcm at the paper's scale (40,000 spheres) against the paper's tables" \
+  --title "$title" \
   --preamble "$preamble" --out "$out/COMPARISON.md" || {
   echo "reproduce-paper: compare-paper.py failed" >&2
   exit 1

@@ -35,14 +35,20 @@ add_test(NAME gcm_reference.comparison_regenerates
 add_test(NAME gcm_reference.comparison_rejects_malformed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/comparison_test.sh ${gcm_python}
                  ${PROJECT_SOURCE_DIR})
+# scripts/reproduce-paper.sh --spheres: the scaled configs, and bad counts refused.
+add_test(NAME gcm_reference.reproduce_scaled_configs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${gcm_python}
+                 ${PROJECT_SOURCE_DIR})
 set_tests_properties(gcm_reference.comparison_regenerates
-                     gcm_reference.comparison_rejects_malformed PROPERTIES
+                     gcm_reference.comparison_rejects_malformed
+                     gcm_reference.reproduce_scaled_configs PROPERTIES
                      ENVIRONMENT "PYTHON=${gcm_python}"
                      LABELS reference
                      TIMEOUT 300)
 if(NOT Python3_Interpreter_FOUND)
   set_tests_properties(gcm_reference.comparison_regenerates
-                       gcm_reference.comparison_rejects_malformed PROPERTIES DISABLED TRUE)
+                       gcm_reference.comparison_rejects_malformed
+                       gcm_reference.reproduce_scaled_configs PROPERTIES DISABLED TRUE)
 endif()
 
 set(gcm_reference_default OFF)
