@@ -12,6 +12,7 @@
 
 #include "gcm/analysis/bond_order.hpp"
 #include "gcm/solver/contact_law.hpp"
+#include "gcm/solver/deposition.hpp"
 #include "gcm/solver/equilibrium.hpp"
 #include "gcm/solver/mechanics.hpp"
 #include "gcm/solver/neighbour_search.hpp"
@@ -205,6 +206,23 @@ void BM_BondOrder(benchmark::State& state) {
   report(state, bed);
 }
 
+// Ballistic deposition of the paper's bed scaled to N spheres (10 mm die at 40,000, the
+// die's diameter as (N / 40,000)^(1/3)); the target is 5 s at 40,000 spheres.
+void BM_Deposition(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(count, kRadius);
+  const gcm::solver::DepositionOptions options{.die_radius = 5e-3 * std::cbrt(count / 40000.0),
+                                               .seed = 1};
+  Eigen::Matrix3Xd positions;
+  for (auto _ : state) {
+    const auto summary = gcm::solver::deposit_ballistic(radii, options, positions);
+    if (!summary.ok()) state.SkipWithError("the deposition failed");
+    benchmark::DoNotOptimize(positions.data());
+  }
+  state.counters["particles"] = count;
+}
+
+BENCHMARK(BM_Deposition)->GCM_SIZES;
 BENCHMARK(BM_NeighbourSearch)->GCM_SIZES;
 BENCHMARK(BM_KinematicsUpdate)->GCM_SIZES;
 BENCHMARK(BM_ForceEvaluation)->GCM_SIZES;

@@ -17,9 +17,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Newton steps in a row that were rejected or capped by the trust region before a
-// relaxation phase starts.
+// Newton steps in a row that were rejected, capped by the trust region or slow before a
+// relaxation phase starts. A slow step lowered max |net force| by less than kSlowStep:
+// the staggered nonlocal iteration (gNL frozen over a step, no dgNL/dx in the model) can
+// converge linearly at a rate near 1 with every step accepted and uncapped. On the
+// 100-sphere bed of `reproduce-paper.sh --spheres 100` (nonlocal, nu 0.35, rho 0.58) it
+// lowered the residual by 1.5 % per step from 1e-5, so the step ran out of its 200
+// Newton steps in every bisection and the run failed; its healthy linear rate on the
+// 800-sphere reference runs is about 0.5 (30 steps for ten decades).
 constexpr int kStallSteps = 5;
+constexpr double kSlowStep = 0.9;
 
 // Newton steps without a 10 % lower max |net force|, once the FIRE budget is spent,
 // before the solve gives up (Termination::stalled).
@@ -616,6 +623,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
                       summary.iterations, summary.max_net_force, summary.force_threshold));
     }
     ++summary.iterations;
+    const double force_before_step = summary.max_net_force;
 
     // Inexact Newton: the linear tolerance tightens as the residual falls.
     const Eigen::VectorXd force = flat(state.mechanics.net_force);
@@ -743,8 +751,8 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     if (accepted && coupled) {
       std::swap(state.mechanics, trial);
       evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
-      stalled = capped ? stalled + 1 : 0;
       measure();
+      stalled = capped || summary.max_net_force > kSlowStep * force_before_step ? stalled + 1 : 0;
     } else if (coupled) {
       // Back to the gNL of the restored positions (the refresh below carries it over a
       // rebuild of the network).
@@ -771,10 +779,10 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         trust = std::min(trust, 0.25 * move);
         state.nonlocal.swap(nonlocal_before);
       } else {
-        // Capped steps, one after another, mean Newton is far from its quadratic
+        // Capped or slow steps, one after another, mean Newton is far from its quadratic
         // regime: count them like rejections.
-        stalled = capped ? stalled + 1 : 0;
         measure();
+        stalled = capped || summary.max_net_force > kSlowStep * force_before_step ? stalled + 1 : 0;
       }
     }
     if (!accepted) {

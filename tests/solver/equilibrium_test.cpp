@@ -159,6 +159,46 @@ TEST(Equilibrium, StalledNewtonWithoutFireBudgetGivesUpEarly) {
   EXPECT_NE(summary.message.find("FIRE budget"), std::string::npos) << summary.message;
 }
 
+// The staggered nonlocal Newton (gNL frozen over a step) can converge linearly at a rate
+// near 1 with every step accepted and uncapped: on the 100-sphere bed of
+// `reproduce-paper.sh --spheres 100` (nonlocal, nu 0.35, the paper's 125 steps to rho = 1)
+// step 67 (rho 0.5824 -> 0.5866) lowered the residual by 1.5 % per step, ran out of its
+// 200 Newton steps in every bisection and failed the run. Slow steps now count like
+// capped ones and hand the solve to FIRE. Every step to step 70 must converge.
+TEST(Equilibrium, SlowStaggeredNewtonHandsOverToFire) {
+  const int count = 100;
+  const double die_radius = 0.5 * 0.01 * std::cbrt(count / 40000.0);
+  Packing bed;
+  bed.radii = Eigen::VectorXd::Constant(count, kRadius);
+  bed.materials = {Material{.young_modulus = test::kYoungModulus, .poisson_ratio = 0.35}};
+  bed.material.assign(count, 0);
+  const DepositionOptions deposition{.die_radius = die_radius, .seed = 1};
+  ASSERT_TRUE(deposit_ballistic(bed.radii, deposition, bed.positions).ok());
+  const double low = (bed.positions.row(2).transpose() - bed.radii).minCoeff();
+  const double high = (bed.positions.row(2).transpose() + bed.radii).maxCoeff();
+  const Die die{.radius = die_radius, .z_lower = low, .z_upper = high};
+  const auto law = make_contact_law("nonlocal");
+  EquilibriumOptions options;
+  options.threads = 1;
+  CompactionOptions compaction;  // 125 steps to rho = 1, as the paper's configs
+  const std::vector<double> heights = punch_schedule(bed, die, compaction);
+  Frame frame = initial_frame(bed, die, *law, options);
+  int slow_handovers = 0;
+  double punch_force = 0.0;
+  for (int step = 1; step <= 70; ++step) {
+    Frame next;
+    StepReport report;
+    ASSERT_TRUE(compaction_step(frame, bed.materials, heights[step], *law, compaction, options,
+                                next, report))
+        << "step " << step << ": " << report.equilibrium.message;
+    if (step == 67) slow_handovers = report.equilibrium.relaxation_phases;
+    punch_force = report.upper_punch_force;
+    frame = std::move(next);
+  }
+  EXPECT_GT(punch_force, 1.0) << "the bed must carry load (N) by step 70";
+  EXPECT_GT(slow_handovers, 0) << "step 67 must reach FIRE";
+}
+
 // One step of the loose bed (rho about 0.40) from its unloaded first frame to rho, with
 // a FIRE budget of `budget` iterations and up to `max_bisections` bisections.
 StepReport one_step_from_unloaded_bed(double rho, int budget, int max_bisections = 0) {
