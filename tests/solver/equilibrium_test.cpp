@@ -180,6 +180,7 @@ TEST(Equilibrium, SlowStaggeredNewtonHandsOverToFire) {
   const auto law = make_contact_law("nonlocal");
   EquilibriumOptions options;
   options.threads = 1;
+  options.coupled_tangent = false;  // the staggered model, whose Newton was slow
   CompactionOptions compaction;  // 125 steps to rho = 1, as the paper's configs
   const std::vector<double> heights = punch_schedule(bed, die, compaction);
   Frame frame = initial_frame(bed, die, *law, options);

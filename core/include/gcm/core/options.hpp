@@ -64,11 +64,14 @@ struct EquilibriumOptions {
   double relaxation_target = 1e-4;
   /// Under a nonlocal law, Newton's model near equilibrium is the exact Jacobian with
   /// dgNL/dx (gcm/solver/nonlocal_tangent.hpp), solved by GMRES, instead of holding gNL
-  /// frozen over the step (the paper's staggered scheme). No effect under Hertz. Off by
-  /// default: it cuts Newton steps 3x on the 800-sphere reference runs but not their
-  /// time, and at 40,000 spheres GMRES stepped along the soft modes (bench/RESULTS.md,
-  /// round 14).
-  bool coupled_tangent = false;
+  /// frozen over the step (the paper's staggered scheme). No effect under Hertz (the same
+  /// bits). On by default since round 17 of bench/RESULTS.md: the frozen model converges
+  /// only linearly, and on a 10,000-sphere bed it could not bring one step (rho 0.646 ->
+  /// 0.649) below a relative residual of 3e-8 (the run failed after six bisections), which
+  /// the exact Jacobian solved in 11 Newton steps; a whole 5,000-sphere run takes as long
+  /// with either model (half the Newton steps). At 40,000 spheres, round 14 saw GMRES step
+  /// along the soft modes of one step, slower than the frozen model there.
+  bool coupled_tangent = true;
   /// Worker threads; 0 means all cores. [0, 1024]
   int threads = 0;
 
