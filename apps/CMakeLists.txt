@@ -6,7 +6,8 @@ add_executable(gcm-simulate
   gcm_simulate/bed.cpp
   gcm_simulate/progress.cpp
   gcm_simulate/simulation.cpp)
-target_link_libraries(gcm-simulate PRIVATE gcm::solver gcm::io fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(gcm-simulate PRIVATE gcm::solver gcm::io fmt::fmt nlohmann_json::nlohmann_json
+                                           OpenMP::OpenMP_CXX)
 gcm_set_warnings(gcm-simulate)
 install(TARGETS gcm-simulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(gcm_deposit)

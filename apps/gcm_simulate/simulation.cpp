@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -33,11 +35,25 @@ std::vector<Material> materials_of(const SimulationConfig& config) {
   return materials;
 }
 
-// Thread counts change no result (reductions are deterministic), so a run may be
-// resumed with another --threads.
-bool same_physics(SimulationConfig a, SimulationConfig b) {
-  a.solver.threads = b.solver.threads = 0;
-  return io::config_to_json(a) == io::config_to_json(b);
+// The resolved settings in which `config` differs from the run's `recorded` one, as
+// "solver.coupled_tangent (run false, config true)"; empty when a resume may go on. Thread
+// counts change no result (reductions are deterministic), so a run may be resumed with
+// another --threads.
+std::vector<std::string> physics_differences(SimulationConfig recorded, SimulationConfig config) {
+  recorded.solver.threads = config.solver.threads = 0;
+  const auto before = nlohmann::json::parse(io::config_to_json(recorded));
+  const auto after = nlohmann::json::parse(io::config_to_json(config));
+  std::vector<std::string> differences;
+  for (const auto& change : nlohmann::json::diff(before, after)) {
+    const nlohmann::json::json_pointer where(change.at("path").get<std::string>());
+    std::string key = where.to_string().substr(1);
+    std::replace(key.begin(), key.end(), '/', '.');
+    auto value = [&](const nlohmann::json& json) {
+      return json.contains(where) ? json.at(where).dump() : std::string("absent");
+    };
+    differences.push_back(fmt::format("{} (run {}, config {})", key, value(before), value(after)));
+  }
+  return differences;
 }
 
 /// Commits `frame` to the run and, with output.vtk, writes its ParaView files and
@@ -151,9 +167,12 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
     // Compared before RunDirectory::resume, which tidies the directory and rewrites
     // run.json: a refused --resume leaves the run as it was. (The config in run.json never
     // changes once written, so reading it without the lock is safe.)
-    if (!same_physics(io::read_run(request.out).config, config)) {
-      throw InputError(fmt::format("--resume: the config differs from the one in {}",
-                                   io::run_file(request.out).string()));
+    if (const auto differences = physics_differences(io::read_run(request.out).config, config);
+        !differences.empty()) {
+      throw InputError(fmt::format(
+          "--resume: the config differs from the one in {}: {}; set these as the run has them "
+          "to continue it (a default may have changed since it started), or start a new run",
+          io::run_file(request.out).string(), fmt::join(differences, ", ")));
     }
     io::ResumedRun resumed = io::RunDirectory::resume(request.out);
     for (const auto& line : resumed.report.dropped) progress.message("dropped " + line);
