@@ -623,7 +623,14 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
                       summary.iterations, summary.max_net_force, summary.force_threshold));
     }
     ++summary.iterations;
+    // After an accepted step: capped or slow steps, one after another, mean Newton is far
+    // from its quadratic regime; count them like rejections.
     const double force_before_step = summary.max_net_force;
+    auto count_accepted = [&](bool capped_step) {
+      measure();
+      const bool slow = summary.max_net_force > kSlowStep * force_before_step;
+      stalled = capped_step || slow ? stalled + 1 : 0;
+    };
 
     // Inexact Newton: the linear tolerance tightens as the residual falls.
     const Eigen::VectorXd force = flat(state.mechanics.net_force);
@@ -751,8 +758,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     if (accepted && coupled) {
       std::swap(state.mechanics, trial);
       evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
-      measure();
-      stalled = capped || summary.max_net_force > kSlowStep * force_before_step ? stalled + 1 : 0;
+      count_accepted(capped);
     } else if (coupled) {
       // Back to the gNL of the restored positions (the refresh below carries it over a
       // rebuild of the network).
@@ -779,10 +785,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
         trust = std::min(trust, 0.25 * move);
         state.nonlocal.swap(nonlocal_before);
       } else {
-        // Capped or slow steps, one after another, mean Newton is far from its quadratic
-        // regime: count them like rejections.
-        measure();
-        stalled = capped || summary.max_net_force > kSlowStep * force_before_step ? stalled + 1 : 0;
+        count_accepted(capped);
       }
     }
     if (!accepted) {

@@ -43,9 +43,8 @@ for name in names:
     ratio = scaled["die"]["diameter"] / paper["die"]["diameter"]
     expected = (spheres / paper["particles"]["count"]) ** (1 / 3)
     assert math.isclose(ratio, expected, rel_tol=1e-14), (name, ratio, expected)
-    for key in ("count",):
-        paper["particles"].pop(key), scaled["particles"].pop(key)
-    paper["die"].pop("diameter"), scaled["die"].pop("diameter")
+    for config in (paper, scaled):
+        del config["particles"]["count"], config["die"]["diameter"]
     assert paper == scaled, name
 print("configs scaled as expected")
 PY
