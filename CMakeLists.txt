@@ -27,6 +27,7 @@ find_package(NLopt REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(CHOLMOD REQUIRED)
 
 # Modules, in dependency order (DESIGN.md section 2).
 add_subdirectory(core)

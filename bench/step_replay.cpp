@@ -4,6 +4,8 @@
 //
 //   gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S]
 //                   [--to-density RHO] [--coupled-tangent on|off] [--neighbour-skin S]
+//                   [--strategy fire_newton|preconditioned_lbfgs] [--preconditioner NAME]
+//                   [--lbfgs-largest-move R] [--preconditioner-shift X]
 //
 // Reads the run's resolved config and frame STEP - 1, solves step STEP to the punch
 // position frame STEP has in run.json (or, when the run stopped before it, the one the
@@ -15,7 +17,10 @@
 // seconds while a solve runs (a step at jamming can take an hour). Exit status 0 when
 // the step converged, 1 when not, 2 on bad input. --coupled-tangent overrides the run's
 // solver.coupled_tangent (the A/B of the nonlocal Newton model), --neighbour-skin its
-// solver.neighbour_skin (radii, in (0, 2]: the A/B of the skin on the same input).
+// solver.neighbour_skin (radii, in (0, 2]: the A/B of the skin on the same input),
+// --strategy, --preconditioner (cholesky, incomplete_cholesky, block_jacobi),
+// --lbfgs-largest-move and --preconditioner-shift (both in (0, 2]) the run's settings of
+// those names.
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -77,15 +82,25 @@ std::uint64_t digest(const gcm::Frame& frame, const gcm::solver::StepReport& rep
 int run(int argc, char** argv) {
   std::vector<std::string_view> positional;
   int threads = 1, repeat = 1, heartbeat = 0;
-  double to_density = 0.0;   // 0: the run's own step
-  int coupled_tangent = -1;  // -1: the run's own setting
-  double skin = -1.0;        // < 0: the run's own
+  double to_density = 0.0;                   // 0: the run's own step
+  int coupled_tangent = -1;                  // -1: the run's own setting
+  double skin = -1.0;                        // < 0: the run's own
+  std::string strategy, preconditioner;      // empty: the run's own
+  double largest_move = -1.0, shift = -1.0;  // < 0: the run's own
   for (int k = 1; k < argc; ++k) {
     const std::string_view arg = argv[k];
     if (arg == "--to-density" && k + 1 < argc) {
       to_density = parse_in_range(argv[++k], arg, "a relative density");
     } else if (arg == "--neighbour-skin" && k + 1 < argc) {
       skin = parse_in_range(argv[++k], arg, "a skin in radii");
+    } else if (arg == "--strategy" && k + 1 < argc) {
+      strategy = argv[++k];
+    } else if (arg == "--preconditioner" && k + 1 < argc) {
+      preconditioner = argv[++k];
+    } else if (arg == "--lbfgs-largest-move" && k + 1 < argc) {
+      largest_move = parse_in_range(argv[++k], arg, "a move in radii");
+    } else if (arg == "--preconditioner-shift" && k + 1 < argc) {
+      shift = parse_in_range(argv[++k], arg, "a relative shift");
     } else if (arg == "--coupled-tangent" && k + 1 < argc) {
       const std::string_view value = argv[++k];
       if (value != "on" && value != "off") {
@@ -106,7 +121,9 @@ int run(int argc, char** argv) {
   if (positional.size() != 2 || repeat < 1) {
     throw gcm::InputError(
         "usage: gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S] "
-        "[--to-density RHO] [--coupled-tangent on|off] [--neighbour-skin S]");
+        "[--to-density RHO] [--coupled-tangent on|off] [--neighbour-skin S] "
+        "[--strategy fire_newton|preconditioned_lbfgs] [--preconditioner NAME] "
+        "[--lbfgs-largest-move R] [--preconditioner-shift X]");
   }
   const std::filesystem::path dir{std::string(positional[0])};
   const int step = parse_count(positional[1], "STEP");
@@ -145,6 +162,11 @@ int run(int argc, char** argv) {
   options.threads = threads;
   if (coupled_tangent >= 0) options.coupled_tangent = coupled_tangent == 1;
   if (skin >= 0.0) options.neighbour_skin = skin;
+  if (!strategy.empty()) options.strategy = gcm::equilibrium_strategy_from_string(strategy);
+  if (!preconditioner.empty())
+    options.preconditioner = gcm::preconditioner_from_string(preconditioner);
+  if (largest_move > 0.0) options.lbfgs_largest_move = largest_move;
+  if (shift > 0.0) options.preconditioner_shift = shift;
   omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
 
   std::vector<double> seconds;
@@ -171,13 +193,14 @@ int run(int argc, char** argv) {
     const gcm::solver::EquilibriumSummary& s = report.equilibrium;
     seconds.push_back(report.seconds);
     fmt::print(
-        "step {} rho {:.4f} -> {:.4f}: {} | substeps {} | Newton {} ({} rejected) CG {} | FIRE "
-        "{} in {} phases | fixed point {} | rebuilds {} | linear {:.2f} s nonlocal {:.2f} s | "
-        "{:.2f} s | digest {:016x}\n",
+        "step {} rho {:.4f} -> {:.4f}: {} | substeps {} | evaluations {} | Newton {} ({} "
+        "rejected) CG {} factorisations {} | FIRE {} in {} phases | fixed point {} | rebuilds "
+        "{} | linear {:.2f} s nonlocal {:.2f} s | residual {:.2e} | {:.2f} s | digest {:016x}\n",
         step, previous.relative_density, next.relative_density, to_string(s.termination),
-        report.substeps, s.iterations, s.rejected_steps, s.linear_iterations,
-        s.relaxation_iterations, s.relaxation_phases, s.nonlocal_iterations, s.neighbour_rebuilds,
-        s.seconds_linear, s.seconds_nonlocal, report.seconds, digest(next, report));
+        report.substeps, s.force_evaluations, s.iterations, s.rejected_steps, s.linear_iterations,
+        s.factorizations, s.relaxation_iterations, s.relaxation_phases, s.nonlocal_iterations,
+        s.neighbour_rebuilds, s.seconds_linear, s.seconds_nonlocal, s.residual, report.seconds,
+        digest(next, report));
   }
   std::nth_element(seconds.begin(), seconds.begin() + repeat / 2, seconds.end());
   if (repeat > 1) fmt::print("median {:.3f} s over {} solves\n", seconds[repeat / 2], repeat);

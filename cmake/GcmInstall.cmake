@@ -6,4 +6,5 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gcmConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/gcmConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/gcmConfig.cmake ${PROJECT_BINARY_DIR}/gcmConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindCHOLMOD.cmake
         DESTINATION ${GCM_CMAKE_DIR})

@@ -5,6 +5,7 @@ packages=(
   build-essential cmake git pkg-config
   libeigen3-dev libgsl-dev libnlopt-cxx-dev libfmt-dev nlohmann-json3-dev libhdf5-dev
   libnanoflann-dev
+  libsuitesparse-dev libopenblas0-serial  # CHOLMOD; one-threaded OpenBLAS keeps its bits per thread count
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   libssl-dev

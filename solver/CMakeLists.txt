@@ -5,14 +5,17 @@ gcm_add_module(solver
     src/contact_network.cpp
     src/deposition.cpp
     src/equilibrium.cpp
+    src/equilibrium_detail.cpp
     src/hertz_law.cpp
     src/mechanics.cpp
     src/neighbour_search.cpp
     src/nonlocal_law.cpp
     src/nonlocal_tangent.cpp
+    src/preconditioned_lbfgs.cpp
+    src/sparse_hessian.cpp
     src/stop_request.cpp
   PUBLIC_DEPS gcm::core
-  PRIVATE_DEPS fmt::fmt OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS fmt::fmt OpenMP::OpenMP_CXX CHOLMOD::CHOLMOD)
 # Eigen's own OpenMP would make reductions depend on the thread count.
 target_compile_definitions(gcm_solver PRIVATE EIGEN_DONT_PARALLELIZE)
 # The compliance build takes a square root per pair of contacts at a particle; without

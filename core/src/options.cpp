@@ -50,6 +50,14 @@ std::string EquilibriumOptions::validate() const {
   if (!std::isfinite(relaxation_target) || relaxation_target <= 0.0 || relaxation_target >= 1.0) {
     return "relaxation_target must be in (0, 1)";
   }
+  if (!in_open_closed(preconditioner_shift, 0.0, 1e3)) {
+    return "preconditioner_shift must be in (0, 1e3]";
+  }
+  if (preconditioner_refresh < 1) return "preconditioner_refresh must be >= 1";
+  if (lbfgs_memory < 1 || lbfgs_memory > 100) return "lbfgs_memory must be in [1, 100]";
+  if (!in_open_closed(lbfgs_largest_move, 0.0, 1.0)) {
+    return "lbfgs_largest_move must be in (0, 1]";
+  }
   if (threads < 0 || threads > 1024) return "threads must be in [0, 1024]";
   return {};
 }
@@ -74,6 +82,42 @@ std::string CompactionOptions::validate() const {
     }
   }
   return {};
+}
+
+std::string to_string(EquilibriumStrategy strategy) {
+  switch (strategy) {
+    case EquilibriumStrategy::fire_newton:
+      return "fire_newton";
+    case EquilibriumStrategy::preconditioned_lbfgs:
+      return "preconditioned_lbfgs";
+  }
+  return "?";
+}
+
+EquilibriumStrategy equilibrium_strategy_from_string(const std::string& name) {
+  if (name == "fire_newton") return EquilibriumStrategy::fire_newton;
+  if (name == "preconditioned_lbfgs") return EquilibriumStrategy::preconditioned_lbfgs;
+  throw InputError("unknown strategy '" + name + "' (allowed: fire_newton, preconditioned_lbfgs)");
+}
+
+std::string to_string(Preconditioner preconditioner) {
+  switch (preconditioner) {
+    case Preconditioner::cholesky:
+      return "cholesky";
+    case Preconditioner::incomplete_cholesky:
+      return "incomplete_cholesky";
+    case Preconditioner::block_jacobi:
+      return "block_jacobi";
+  }
+  return "?";
+}
+
+Preconditioner preconditioner_from_string(const std::string& name) {
+  if (name == "cholesky") return Preconditioner::cholesky;
+  if (name == "incomplete_cholesky") return Preconditioner::incomplete_cholesky;
+  if (name == "block_jacobi") return Preconditioner::block_jacobi;
+  throw InputError("unknown preconditioner '" + name +
+                   "' (allowed: cholesky, incomplete_cholesky, block_jacobi)");
 }
 
 std::string to_string(Schedule schedule) {

@@ -299,9 +299,13 @@ void read_solver(const ObjectReader& top, EquilibriumOptions& solver) {
   if (value == nullptr) return;
   const ObjectReader reader(
       *value, top.path_of("solver"),
-      {"force_tolerance", "absolute_force_floor", "max_iterations", "linear_tolerance",
+      {"strategy", "force_tolerance", "absolute_force_floor", "max_iterations", "linear_tolerance",
        "max_linear_iterations", "trust_radius", "neighbour_skin", "relaxation_iterations",
-       "relaxation_target", "coupled_tangent", "threads"});
+       "relaxation_target", "coupled_tangent", "preconditioner", "preconditioner_shift",
+       "preconditioner_refresh", "lbfgs_memory", "lbfgs_largest_move", "threads"});
+  std::string strategy = to_string(solver.strategy);
+  reader.read("strategy", strategy);
+  solver.strategy = parse_enum(reader, "strategy", strategy, equilibrium_strategy_from_string);
   reader.read("force_tolerance", solver.force_tolerance);
   reader.read("absolute_force_floor", solver.absolute_force_floor);
   reader.read("max_iterations", solver.max_iterations);
@@ -312,6 +316,14 @@ void read_solver(const ObjectReader& top, EquilibriumOptions& solver) {
   reader.read("relaxation_iterations", solver.relaxation_iterations);
   reader.read("relaxation_target", solver.relaxation_target);
   reader.read("coupled_tangent", solver.coupled_tangent);
+  std::string preconditioner = to_string(solver.preconditioner);
+  reader.read("preconditioner", preconditioner);
+  solver.preconditioner =
+      parse_enum(reader, "preconditioner", preconditioner, preconditioner_from_string);
+  reader.read("preconditioner_shift", solver.preconditioner_shift);
+  reader.read("preconditioner_refresh", solver.preconditioner_refresh);
+  reader.read("lbfgs_memory", solver.lbfgs_memory);
+  reader.read("lbfgs_largest_move", solver.lbfgs_largest_move);
   reader.read("threads", solver.threads);
   reader.check(solver.validate());
 }
@@ -464,6 +476,7 @@ OrderedJson config_to_json_value(const SimulationConfig& config) {
 
   const EquilibriumOptions& solver = config.solver;
   OrderedJson solver_json;
+  solver_json["strategy"] = to_string(solver.strategy);
   solver_json["force_tolerance"] = solver.force_tolerance;
   solver_json["absolute_force_floor"] = solver.absolute_force_floor;
   solver_json["max_iterations"] = solver.max_iterations;
@@ -474,6 +487,11 @@ OrderedJson config_to_json_value(const SimulationConfig& config) {
   solver_json["relaxation_iterations"] = solver.relaxation_iterations;
   solver_json["relaxation_target"] = solver.relaxation_target;
   solver_json["coupled_tangent"] = solver.coupled_tangent;
+  solver_json["preconditioner"] = to_string(solver.preconditioner);
+  solver_json["preconditioner_shift"] = solver.preconditioner_shift;
+  solver_json["preconditioner_refresh"] = solver.preconditioner_refresh;
+  solver_json["lbfgs_memory"] = solver.lbfgs_memory;
+  solver_json["lbfgs_largest_move"] = solver.lbfgs_largest_move;
   solver_json["threads"] = solver.threads;
 
   OrderedJson output;

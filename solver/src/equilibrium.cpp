@@ -7,15 +7,23 @@
 #include <chrono>
 #include <cmath>
 
+#include "equilibrium_detail.hpp"
 #include "gcm/solver/nonlocal_tangent.hpp"
 #include "gcm/solver/stop_request.hpp"
 #include "gmres.hpp"
+#include "preconditioned_lbfgs.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using detail::cap_moves;
+using detail::Clock;
+using detail::flat;
+using detail::largest_move;
+using detail::local_stiffness;
+using detail::refresh_network;
+using detail::seconds_since;
 
 // Newton steps in a row that were rejected, capped by the trust region or slow before a
 // relaxation phase starts. A slow step lowered max |net force| by less than kSlowStep:
@@ -105,10 +113,6 @@ constexpr double kLeastShift = 1e-3;
 // at 40,000 spheres); 40 stagnated for minutes on a 40,000-sphere step.
 constexpr int kGmresRestart = 200;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 double mean_radius(const ContactNetwork& network) {
   return network.particle_count() > 0 ? network.radius.mean() : 0.0;
 }
@@ -117,10 +121,6 @@ double mean_young_modulus(const ContactNetwork& network) {
   double sum = 0.0;
   for (const auto& material : network.material) sum += material.young_modulus;
   return network.material.empty() ? 0.0 : sum / static_cast<double>(network.material.size());
-}
-
-Eigen::Map<const Eigen::VectorXd> flat(const Eigen::Matrix3Xd& matrix) {
-  return {matrix.data(), matrix.size()};
 }
 
 // Inverses of the diagonal blocks of H, made positive definite: an indefinite or
@@ -203,67 +203,12 @@ CgResult truncated_cg(const ContactNetwork& network, const Mechanics& mechanics,
   return result;
 }
 
-// Largest displacement of a particle in a step (3N vector, particle-major), m.
-double largest_move(const Eigen::VectorXd& step) {
-  double largest = 0.0;
-  for (Eigen::Index p = 0; p < step.size() / 3; ++p) {
-    largest = std::max(largest, step.segment<3>(3 * p).norm());
-  }
-  return largest;
-}
-
-// Shortens the displacement of every particle that moves more than `cap`; true if any.
-bool cap_moves(Eigen::VectorXd& step, double cap) {
-  bool capped = false;
-  for (Eigen::Index p = 0; p < step.size() / 3; ++p) {
-    const double move = step.segment<3>(3 * p).norm();
-    if (move > cap) {
-      step.segment<3>(3 * p) *= cap / move;
-      capped = true;
-    }
-  }
-  return capped;
-}
-
 // Runs body(i) for every i in [0, count), split over the threads: each i is its own
 // operation (an entry of a vector, a particle), so the split does not change a bit.
 template <typename Body>
 void for_each_index(Eigen::Index count, Body&& body) {
 #pragma omp parallel for schedule(static) if (count >= detail::grain().parallel_min)
   for (Eigen::Index i = 0; i < count; ++i) body(i);
-}
-
-// Mechanics::particle_stiffness floored at 1e-3 of the mean over loaded particles: the
-// masses of the relaxation, three entries per particle. `raise` keeps the larger of the
-// old and the new mass (FIRE calls it at every iteration, so it works in place). O(N).
-void local_stiffness(const Mechanics& mechanics, Eigen::VectorXd& mass, bool raise = false) {
-  const Eigen::VectorXd& k = mechanics.particle_stiffness;
-  double sum = 0.0;
-  int loaded = 0;
-  for (double value : k) {
-    if (value > 0.0) {
-      sum += value;
-      ++loaded;
-    }
-  }
-  const double floor = loaded > 0 ? 1e-3 * sum / loaded : 1.0;
-  if (!raise) mass.resize(3 * k.size());
-  for_each_index(k.size(), [&](Eigen::Index p) {
-    const double stiffness = std::max(k[p], floor);
-    for (Eigen::Index a = 3 * p; a < 3 * p + 3; ++a) {
-      mass[a] = raise ? std::max(mass[a], stiffness) : stiffness;
-    }
-  });
-}
-
-// Brings the network to the state's positions, rebuilding (and carrying gNL) when needed.
-void refresh_network(EquilibriumState& state, EquilibriumSummary& summary) {
-  if (state.network.needs_rebuild(state.positions, state.die)) {
-    state.network.rebuild(state.positions, state.die, &state.nonlocal);
-    ++summary.neighbour_rebuilds;
-  } else {
-    state.network.update(state.positions, state.die);
-  }
 }
 
 // How many FIRE iterations gNL may stay frozen after a solve that followed `interval`
@@ -339,9 +284,12 @@ NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law) {
   return nonlocal;
 }
 
-EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
-                                     const EquilibriumOptions& options,
-                                     const ProgressCallback& progress) {
+namespace {
+
+// EquilibriumStrategy::fire_newton.
+EquilibriumSummary solve_by_fire_newton(EquilibriumState& state, const ContactLaw& law,
+                                        const EquilibriumOptions& options,
+                                        const ProgressCallback& progress) {
   const auto start = Clock::now();
   EquilibriumSummary summary;
   summary.threads_requested = options.threads;
@@ -366,6 +314,8 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
     progress(summary);
   };
   auto finish = [&](Termination termination, std::string message) {
+    // One evaluation per Newton trial and per FIRE iteration.
+    summary.force_evaluations = summary.iterations + summary.relaxation_iterations;
     summary.termination = termination;
     summary.message = std::move(message);
     summary.seconds = seconds_since(start);
@@ -373,13 +323,7 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   };
   // The criterion is always the law's forces, whatever a phase minimises.
   auto measure_of = [&](const Mechanics& mechanics) {
-    summary.max_net_force = mechanics.max_net_force();
-    summary.mean_contact_force = mechanics.mean_contact_force;
-    summary.force_threshold = std::max(options.force_tolerance * summary.mean_contact_force, floor);
-    summary.floor_criterion = summary.force_threshold == floor;
-    summary.residual = summary.mean_contact_force > 0.0
-                           ? summary.max_net_force / summary.mean_contact_force
-                           : (summary.max_net_force > 0.0 ? INFINITY : 0.0);
+    detail::measure_criterion(mechanics, options.force_tolerance, floor, summary);
   };
   auto measure = [&]() { measure_of(state.mechanics); };
 
@@ -812,6 +756,48 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
                                 summary.max_net_force));
     }
   }
+}
+
+}  // namespace
+
+EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
+                                     const EquilibriumOptions& options,
+                                     const ProgressCallback& progress) {
+  // Below jamming the packing sheds its overlaps by rearranging, which FIRE on the
+  // harmonic surrogate does best (bench/RESULTS.md, round 18).
+  if (options.strategy == EquilibriumStrategy::fire_newton || state.unloaded) {
+    return solve_by_fire_newton(state, law, options, progress);
+  }
+  const auto start = Clock::now();
+  EquilibriumSummary first;
+  first.threads_requested = options.threads;
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  first.threads_used = omp_get_max_threads();
+  detail::solve_by_preconditioned_lbfgs(state, law, options, progress, first);
+  first.seconds = seconds_since(start);
+  if (first.termination != Termination::stalled) return first;
+  // Where L-BFGS stalls, FIRE-Newton goes on from its last point.
+  const auto continued = [&](const EquilibriumSummary& so_far) {
+    if (!progress) return;
+    EquilibriumSummary sum = so_far;
+    sum.iterations += first.iterations;
+    sum.factorizations = first.factorizations;
+    sum.seconds += first.seconds;
+    progress(sum);
+  };
+  EquilibriumSummary summary = solve_by_fire_newton(state, law, options, continued);
+  summary.initial_residual = first.initial_residual;
+  summary.iterations += first.iterations;
+  summary.rejected_steps += first.rejected_steps;
+  summary.linear_iterations += first.linear_iterations;
+  summary.nonlocal_iterations += first.nonlocal_iterations;
+  summary.neighbour_rebuilds += first.neighbour_rebuilds;
+  summary.force_evaluations += first.force_evaluations;
+  summary.factorizations += first.factorizations;
+  summary.seconds_nonlocal += first.seconds_nonlocal;
+  summary.seconds_linear += first.seconds_linear;
+  summary.seconds = seconds_since(start);
+  return summary;
 }
 
 }  // namespace gcm::solver

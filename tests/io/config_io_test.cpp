@@ -184,6 +184,13 @@ const MalformedConfig kMalformed[] = {
      "compaction.schedule: unknown schedule 'uniform' (allowed: displacement, density, list)"},
     {"bed_method_unknown", config(kParticles, kDie, R"("bed": {"method": "random"})"),
      "bed.method: unknown bed method 'random' (allowed: ballistic, file)"},
+    {"strategy_unknown", config(kParticles, kDie, R"("solver": {"strategy": "newton"})"),
+     "solver.strategy: unknown strategy 'newton' (allowed: fire_newton, preconditioned_lbfgs)"},
+    {"preconditioner_unknown", config(kParticles, kDie, R"("solver": {"preconditioner": "amg"})"),
+     "solver.preconditioner: unknown preconditioner 'amg' (allowed: cholesky, "
+     "incomplete_cholesky, block_jacobi)"},
+    {"lbfgs_memory_zero", config(kParticles, kDie, R"("solver": {"lbfgs_memory": 0})"),
+     "solver.lbfgs_memory: must be in [1, 100], got 0"},
     // missing keys and combinations
     {"missing_particles_section", R"({"die": {"diameter": 0.01}})",
      "config.json: particles: missing"},
@@ -517,6 +524,13 @@ void expect_same_config(const SimulationConfig& a, const SimulationConfig& b) {
   EXPECT_EQ(sa.neighbour_skin, sb.neighbour_skin);
   EXPECT_EQ(sa.relaxation_iterations, sb.relaxation_iterations);
   EXPECT_EQ(sa.relaxation_target, sb.relaxation_target);
+  EXPECT_EQ(sa.coupled_tangent, sb.coupled_tangent);
+  EXPECT_EQ(sa.strategy, sb.strategy);
+  EXPECT_EQ(sa.preconditioner, sb.preconditioner);
+  EXPECT_EQ(sa.preconditioner_shift, sb.preconditioner_shift);
+  EXPECT_EQ(sa.preconditioner_refresh, sb.preconditioner_refresh);
+  EXPECT_EQ(sa.lbfgs_memory, sb.lbfgs_memory);
+  EXPECT_EQ(sa.lbfgs_largest_move, sb.lbfgs_largest_move);
   EXPECT_EQ(sa.threads, sb.threads);
   EXPECT_EQ(a.output.every, b.output.every);
   EXPECT_EQ(a.output.vtk, b.output.vtk);
@@ -541,6 +555,9 @@ const char* const kEveryField = R"({
   "solver": {"force_tolerance": 2e-9, "absolute_force_floor": 1e-13, "max_iterations": 77,
              "linear_tolerance": 0.05, "max_linear_iterations": 999, "trust_radius": 0.1,
              "neighbour_skin": 0.4, "relaxation_iterations": 1000, "relaxation_target": 1e-5,
+             "coupled_tangent": false, "strategy": "preconditioned_lbfgs",
+             "preconditioner": "incomplete_cholesky", "preconditioner_shift": 0.30000000000000004,
+             "preconditioner_refresh": 7, "lbfgs_memory": 9, "lbfgs_largest_move": 0.1111111111111111,
              "threads": 3},
   "output": {"every": 5, "vtk": true}
 })";

@@ -10,6 +10,7 @@ gcm_add_test(gcm_solver_tests
     polydisperse_deposition_test.cpp
     punch_schedule_test.cpp
     reach_use_test.cpp
-  LIBS gcm::solver OpenMP::OpenMP_CXX fmt::fmt)
-# gmres_test.cpp tests an internal header of the solver.
+    sparse_hessian_test.cpp
+  LIBS gcm::solver OpenMP::OpenMP_CXX fmt::fmt CHOLMOD::CHOLMOD)
+# gmres_test.cpp and sparse_hessian_test.cpp test internal headers of the solver.
 target_include_directories(gcm_solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)

@@ -72,9 +72,12 @@ struct BedCase {
   const char* law;
   double nu;
   bool coupled = false;  // EquilibriumOptions::coupled_tangent
+  EquilibriumStrategy strategy = EquilibriumStrategy::fire_newton;
 };
 
 class CompactionThroughJamming : public ::testing::TestWithParam<BedCase> {};
+
+constexpr EquilibriumStrategy kLbfgs = EquilibriumStrategy::preconditioned_lbfgs;
 
 // A loose jittered bed (rho about 0.40) compacted to rho = 0.75 in 8 steps passes
 // through jamming: every step must converge to the default criterion, with equal
@@ -87,17 +90,20 @@ TEST_P(CompactionThroughJamming, EveryStepConverges) {
   const auto law = make_contact_law(row.law);
   EquilibriumOptions options;
   options.coupled_tangent = row.coupled;
+  options.strategy = row.strategy;
   CompactionOptions compaction;
   compaction.steps = 8;
   compaction.final_relative_density = 0.75;
   const std::vector<double> heights = punch_schedule(bed, die, compaction);
   Frame frame = initial_frame(bed, die, *law, options);
+  int factorized_steps = 0;
   for (int step = 1; step <= compaction.steps; ++step) {
     Frame next;
     StepReport report;
     ASSERT_TRUE(compaction_step(frame, bed.materials, heights[step], *law, compaction, options,
                                 next, report))
         << "step " << step << ": " << report.equilibrium.message;
+    if (report.equilibrium.factorizations > 0) ++factorized_steps;
     EXPECT_LE(report.equilibrium.max_net_force, report.equilibrium.force_threshold);
     if (!report.equilibrium.floor_criterion) {
       EXPECT_LE(report.equilibrium.residual, options.force_tolerance);
@@ -118,18 +124,22 @@ TEST_P(CompactionThroughJamming, EveryStepConverges) {
   }
   EXPECT_NEAR(frame.relative_density, 0.75, 1e-9);
   EXPECT_GT(frame.contacts.size(), 2 * bed.size()) << "the final bed must be jammed";
+  // The loaded steps go through the strategy (unloaded ones through fire_newton).
+  if (row.strategy == kLbfgs) {
+    EXPECT_GE(factorized_steps, 1);
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothLaws, CompactionThroughJamming,
-                         ::testing::Values(BedCase{"hertz", 0.35}, BedCase{"nonlocal", 0.35},
-                                           BedCase{"nonlocal", 0.45},
-                                           BedCase{"nonlocal", 0.35, true},
-                                           BedCase{"nonlocal", 0.45, true}),
-                         [](const auto& row) {
-                           return std::string(row.param.law) +
-                                  (row.param.nu < 0.4 ? "_nu035" : "_nu045") +
-                                  (row.param.coupled ? "_coupled" : "");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    BothLaws, CompactionThroughJamming,
+    ::testing::Values(BedCase{"hertz", 0.35}, BedCase{"nonlocal", 0.35}, BedCase{"nonlocal", 0.45},
+                      BedCase{"nonlocal", 0.35, true}, BedCase{"nonlocal", 0.45, true},
+                      BedCase{"hertz", 0.35, false, kLbfgs},
+                      BedCase{"nonlocal", 0.35, false, kLbfgs}),
+    [](const auto& row) {
+      return std::string(row.param.law) + (row.param.nu < 0.4 ? "_nu035" : "_nu045") +
+             (row.param.coupled ? "_coupled" : "") + (row.param.strategy == kLbfgs ? "_lbfgs" : "");
+    });
 
 // Without FIRE (budget 0) Newton cannot take a loose bed to rho = 0.75 in one step: the
 // solve must say it stalled after kNoProgressSteps (20) steps without progress instead
@@ -181,7 +191,7 @@ TEST(Equilibrium, SlowStaggeredNewtonHandsOverToFire) {
   EquilibriumOptions options;
   options.threads = 1;
   options.coupled_tangent = false;  // the staggered model, whose Newton was slow
-  CompactionOptions compaction;  // 125 steps to rho = 1, as the paper's configs
+  CompactionOptions compaction;     // 125 steps to rho = 1, as the paper's configs
   const std::vector<double> heights = punch_schedule(bed, die, compaction);
   Frame frame = initial_frame(bed, die, *law, options);
   int slow_handovers = 0;
@@ -291,22 +301,33 @@ void expect_thread_count_does_not_change_bits() {
   const Packing bed = test::loose_lattice(4, die_radius, 2.15, 0.06, 0.35, 3);
   const Die die = test::die_around(bed, die_radius);
   CompactionOptions compaction;
-  compaction.steps = 3;
-  compaction.final_relative_density = 0.7;
-  for (const auto& [law_name, coupled] :
-       {std::pair{"nonlocal", false}, std::pair{"nonlocal", true}, std::pair{"hertz", false}}) {
+  compaction.steps = 4;
+  compaction.final_relative_density = 0.78;  // the last step starts loaded
+  struct Case {
+    const char* law;
+    bool coupled;
+    EquilibriumStrategy strategy = EquilibriumStrategy::fire_newton;
+  };
+  for (const auto& [law_name, coupled, strategy] :
+       {Case{"nonlocal", false}, Case{"nonlocal", true}, Case{"hertz", false},
+        Case{"hertz", false, kLbfgs}, Case{"nonlocal", false, kLbfgs}}) {
     const auto law = make_contact_law(law_name);
     std::vector<Compacted> results;
     for (int threads : {1, 2}) {
       EquilibriumOptions options;
       options.threads = threads;
       options.coupled_tangent = coupled;
+      options.strategy = strategy;
       results.push_back(compact(bed, die, *law, compaction, options));
     }
     omp_set_num_threads(omp_get_num_procs());
     const Frame &a = results[0].frame, &b = results[1].frame;
-    const std::string which = fmt::format("{}, coupled {}", law_name, coupled);
+    const std::string which =
+        fmt::format("{}, coupled {}, {}", law_name, coupled, to_string(strategy));
     EXPECT_GT(a.contacts.size(), 0) << which;
+    if (strategy == kLbfgs) {
+      EXPECT_GT(results[0].last_step.equilibrium.factorizations, 0) << which;
+    }
     EXPECT_TRUE(a.packing.positions == b.packing.positions)
         << which << ": max difference "
         << (a.packing.positions - b.packing.positions).cwiseAbs().maxCoeff();

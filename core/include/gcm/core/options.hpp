@@ -32,8 +32,33 @@ struct NonlocalOptions {
   std::string validate() const;
 };
 
-/// Static equilibrium by trust-region Newton on the sparse stiffness.
+/// How a load step's equilibrium is found (gcm/solver/equilibrium.hpp).
+enum class EquilibriumStrategy {
+  /// Trust-region Newton with block-Jacobi truncated CG, FIRE relaxation where it stalls.
+  fire_newton,
+  /// Loaded packings: L-BFGS preconditioned by a sparse Cholesky factor of the convex
+  /// contact stiffness, handing over to fire_newton if it stalls; unloaded ones (below
+  /// jamming): fire_newton.
+  preconditioned_lbfgs,
+};
+std::string to_string(EquilibriumStrategy strategy);
+/// Throws InputError naming the allowed values.
+EquilibriumStrategy equilibrium_strategy_from_string(const std::string& name);
+
+/// How preconditioned_lbfgs applies the inverse of its shifted convex stiffness P.
+enum class Preconditioner {
+  cholesky,             ///< exact: a sparse Cholesky factor (CHOLMOD, supernodal)
+  incomplete_cholesky,  ///< approximate: Eigen's incomplete Cholesky (ICT) of P
+  block_jacobi,         ///< approximate: the inverses of P's 3x3 diagonal blocks
+};
+std::string to_string(Preconditioner preconditioner);
+/// Throws InputError naming the allowed values.
+Preconditioner preconditioner_from_string(const std::string& name);
+
+/// Static equilibrium by Newton on the sparse stiffness.
 struct EquilibriumOptions {
+  /// The solver's strategy.
+  EquilibriumStrategy strategy = EquilibriumStrategy::fire_newton;
   /// Converged when every particle's net force <= force_tolerance x mean contact force. (0, 1e-2]
   double force_tolerance = 1e-9;
   /// ... or <= absolute_force_floor x E R^2 (mean E and R), for unloaded packings. [0, 1e-6]
@@ -72,6 +97,20 @@ struct EquilibriumOptions {
   /// with either model (half the Newton steps). At 40,000 spheres, round 14 saw GMRES step
   /// along the soft modes of one step, slower than the frozen model there.
   bool coupled_tangent = true;
+  /// preconditioned_lbfgs: how P^-1 is applied.
+  Preconditioner preconditioner = Preconditioner::cholesky;
+  /// preconditioned_lbfgs: the preconditioner P is the convex stiffness plus this shift x
+  /// each particle's own stiffness (floored at 1e-3 of the mean): it bounds the moves of
+  /// particles with fewer contacts than dimensions. (0, 1e3]
+  double preconditioner_shift = 1e-2;
+  /// preconditioned_lbfgs: iterations between refactorisations of the preconditioner
+  /// (also refactorised when a line search fails). >= 1
+  int preconditioner_refresh = 50;
+  /// preconditioned_lbfgs: correction pairs kept. [1, 100]
+  int lbfgs_memory = 20;
+  /// preconditioned_lbfgs: the largest move of one particle per iteration, in mean radii
+  /// (a per-particle trust region for floppy particles). (0, 1]
+  double lbfgs_largest_move = 0.05;
   /// Worker threads; 0 means all cores. [0, 1024]
   int threads = 0;
 

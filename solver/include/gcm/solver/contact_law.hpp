@@ -41,6 +41,8 @@ class ContactLaw {
   virtual std::string_view name() const = 0;
   /// Largest gap (m) at which a contact can be active: gNL may close a gap.
   virtual double reach(double mean_radius) const = 0;
+  /// True when gNL can be non-zero (the law's forces then depend on each other).
+  virtual bool has_nonlocal_term() const { return true; }
   /// Solves gNL for every contact of `network` at its current kinematics.
   /// `nonlocal` has network.size() entries: the warm start on entry, the solution on exit.
   /// `tolerance` loosens the law's own convergence tolerance (the larger of the two is

@@ -33,6 +33,8 @@ struct EquilibriumSummary {
   std::string message;          ///< human-readable reason
   int iterations = 0;           ///< accepted + rejected Newton steps
   int rejected_steps = 0;       ///< trust-region rejections
+  int force_evaluations = 0;    ///< evaluations of the forces (FIRE iterations included)
+  int factorizations = 0;       ///< sparse Cholesky factorisations (preconditioned_lbfgs)
   int linear_iterations = 0;    ///< conjugate-gradient iterations, all steps
   int nonlocal_iterations = 0;  ///< fixed-point iterations, all calls
   int tangent_iterations = 0;   ///< inner CG iterations of the coupled model (nonlocal_tangent.hpp)
@@ -81,14 +83,24 @@ struct EquilibriumState {
 using ProgressCallback = std::function<void(const EquilibriumSummary&)>;
 inline constexpr int kProgressEvery = 1000;
 
-/// Trust-region Newton on the frozen-gNL energy with gNL refreshed after every
-/// accepted step (the paper's sequential strategy). The step solves H s = F by
+/// Solves the state's equilibrium by options.strategy (gcm/core/options.hpp).
+///
+/// fire_newton: trust-region Newton on the frozen-gNL energy with gNL refreshed after
+/// every accepted step (the paper's sequential strategy). The step solves H s = F by
 /// preconditioned conjugate gradients (block Jacobi), truncated on negative curvature,
 /// with a per-particle trust region, so rattlers, floppy modes and the indefinite
 /// geometric stiffness never break it. Where Newton stalls (rearrangements at jamming)
 /// FIRE relaxation takes over until Newton's model holds again. A state marked
 /// `unloaded` first relaxes its overlaps on the harmonic surrogate (Potential).
-/// Cost: O(M) per CG or FIRE iteration. Deterministic for any thread count.
+/// Cost: O(M) per CG or FIRE iteration.
+///
+/// preconditioned_lbfgs: a loaded state is solved by L-BFGS with a sparse Cholesky
+/// factor of the convex stiffness as its preconditioner (preconditioned_lbfgs.hpp), and
+/// by fire_newton from where that stalls; an unloaded one by fire_newton. Cost per
+/// iteration: a force evaluation and two triangular solves (O(N^(4/3)) for a 3D network),
+/// and a factorisation (O(N^2)) every options.preconditioner_refresh iterations.
+///
+/// Deterministic for any thread count.
 EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
                                      const EquilibriumOptions& options,
                                      const ProgressCallback& progress = {});

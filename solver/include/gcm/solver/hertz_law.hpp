@@ -9,6 +9,7 @@ class HertzLaw final : public ContactLaw {
  public:
   std::string_view name() const override { return "hertz"; }
   double reach(double) const override { return 0.0; }
+  bool has_nonlocal_term() const override { return false; }
   NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
                                  double tolerance) const override;
 };
