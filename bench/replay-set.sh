@@ -10,14 +10,16 @@
 # 1. For each size and config (data/configs/paper-NAME.json, default hertz-nu035): the
 #    reference run RUNS/NAME-N, made with the fire_newton strategy and resumed if a previous
 #    call was stopped (the set is made by this script, never committed).
-# 2. Its steps: the last unloaded one with rho >= 0.58, the steps that cross jamming (from
-#    the three before the first loaded frame to it), the first jammed step after it, the
-#    first steps at rho >= 0.70 and 0.85, and the last (rho = 1).
-# 3. Each step replayed from the reference run's previous frame by each strategy (a step
-#    that starts unloaded only by fire_newton, to which the others hand it)
+# 2. Its steps: the first with rho >= 0.58 (unloaded), the four that cross jamming (two
+#    before the jamming frame, the last one far from the relative criterion, to one
+#    after it), the first that starts from a frame on the relative criterion, the first
+#    at rho >= 0.70 and at 0.85, and the last (rho = 1).
+# 3. Each step replayed from the reference run's previous frame by each strategy; a step
+#    that starts unloaded (gcm-step-replay says so) only by fire_newton when it is listed
+#    first, since the others hand such steps to it
 #    (gcm-step-replay --strategy), with the force evaluations, Newton steps,
 #    factorisations, FIRE iterations, final residual, wall time and digest.
-# A frame is "loaded" when it met the relative criterion (residual <= 10 x force_tolerance).
+# A frame is "loaded" when it met the relative criterion (residual <= force_tolerance).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${RUNS:-/tmp/gcm-replay}
@@ -56,37 +58,38 @@ PY
 import json, sys
 info = json.load(open(sys.argv[1]))
 frames = info["frames"]
-# Loaded: converged on the relative criterion (an unloaded frame meets only the absolute
-# floor, its relative residual stays far above force_tolerance).
+# A frame met the relative criterion (residual <= force_tolerance: the solver starts the
+# next step from it as loaded) or only the absolute floor (unloaded: the relative
+# residual stays above force_tolerance). The jamming point: the last frame far from the
+# relative criterion (residual > 1e-3), the bed unjammed.
 tolerance = info["config"]["solver"]["force_tolerance"]
-loaded = [f["residual"] <= 10 * tolerance for f in frames]
-first_loaded = next(k for k, value in enumerate(loaded) if value and k > 0)
-last_unloaded = first_loaded - 1
+loaded = [f["residual"] <= tolerance for f in frames]
+jamming = max(k for k, f in enumerate(frames) if f["residual"] > 1e-3)
 pick = set()
-unloaded = [k for k in range(1, last_unloaded + 1) if frames[k]["relative_density"] >= 0.58]
+unloaded = [k for k in range(1, jamming) if frames[k]["relative_density"] >= 0.58]
 if unloaded: pick.add(unloaded[0])
-pick.update(range(max(1, first_loaded - 3), first_loaded + 1))
-# The first jammed step: the first after the loaded one that carries load and converged
-# on the relative criterion.
-pick.add(min(first_loaded + 1, len(frames) - 1))
+pick.update(range(max(1, jamming - 2), min(jamming + 2, len(frames))))
+# The first step that starts from a frame on the relative criterion after jamming (the
+# solver may still count it unloaded: its mean force x force_tolerance below the floor).
+pick.add(next(k for k in range(jamming + 1, len(frames)) if loaded[k - 1]))
 for rho in (0.70, 0.85):
     pick.add(next(k for k, f in enumerate(frames) if f["relative_density"] >= rho))
 pick.add(len(frames) - 1)
-# step:1 where the step starts unloaded (every strategy but fire_newton hands it over).
-print(" ".join(f"{k}:{0 if loaded[k - 1] else 1}" for k in sorted(pick)))
+print(" ".join(str(k) for k in sorted(pick)))
 PY
 )
-    for pair in $steps; do
-      step=${pair%%:*}
+    for step in $steps; do
+      start=""
       for strategy in "${strategies[@]}"; do
-        if [[ ${pair#*:} == 1 && $strategy != fire_newton ]]; then
-          echo "| $n | $name | $step | | $strategy | unloaded: fire_newton's row | | | | | | | |"
+        if [[ $start == unloaded && $strategy != fire_newton ]]; then
+          echo "| $n | $name | $step | | $strategy | starts unloaded: fire_newton's row | | | | | | | |"
           continue
         fi
         options=(--strategy "${strategy%%:*}")
         [[ $strategy == *:* ]] && options+=(--preconditioner "${strategy#*:}")
         line=$("$replay" "$run" "$step" --threads "$threads" "${options[@]}" 2>/dev/null |
                tail -1) || true
+        [[ $line =~ \|\ start\ ([a-z]+) ]] && start=${BASH_REMATCH[1]}
         python3 - "$n" "$name" "$strategy" "$line" <<'PY'
 import re, sys
 n, name, strategy, line = sys.argv[1:]

@@ -193,14 +193,15 @@ int run(int argc, char** argv) {
     const gcm::solver::EquilibriumSummary& s = report.equilibrium;
     seconds.push_back(report.seconds);
     fmt::print(
-        "step {} rho {:.4f} -> {:.4f}: {} | substeps {} | evaluations {} | Newton {} ({} "
+        "step {} rho {:.4f} -> {:.4f}: {} | start {} | substeps {} | evaluations {} | Newton {} "
+        "({} "
         "rejected) CG {} factorisations {} | FIRE {} in {} phases | fixed point {} | rebuilds "
         "{} | linear {:.2f} s nonlocal {:.2f} s | residual {:.2e} | {:.2f} s | digest {:016x}\n",
         step, previous.relative_density, next.relative_density, to_string(s.termination),
-        report.substeps, s.force_evaluations, s.iterations, s.rejected_steps, s.linear_iterations,
-        s.factorizations, s.relaxation_iterations, s.relaxation_phases, s.nonlocal_iterations,
-        s.neighbour_rebuilds, s.seconds_linear, s.seconds_nonlocal, s.residual, report.seconds,
-        digest(next, report));
+        report.started_unloaded ? "unloaded" : "loaded", report.substeps, s.force_evaluations,
+        s.iterations, s.rejected_steps, s.linear_iterations, s.factorizations,
+        s.relaxation_iterations, s.relaxation_phases, s.nonlocal_iterations, s.neighbour_rebuilds,
+        s.seconds_linear, s.seconds_nonlocal, s.residual, report.seconds, digest(next, report));
   }
   std::nth_element(seconds.begin(), seconds.begin() + repeat / 2, seconds.end());
   if (repeat > 1) fmt::print("median {:.3f} s over {} solves\n", seconds[repeat / 2], repeat);

@@ -191,6 +191,7 @@ bool compaction_step(const Frame& previous, const std::vector<Material>& materia
     EquilibriumState state(packing, previous.die, law, equilibrium);
     warm_start(previous, state);
     state.unloaded = unloaded(previous, force_floor(state.network, equilibrium), equilibrium);
+    report.started_unloaded = state.unloaded;
     EquilibriumSummary total;
     ProgressCallback substep_progress;
     if (progress) {

@@ -38,6 +38,9 @@ struct StepReport {
   /// Entries of the nonlocal compliance whose sin(theta/2) was clamped in the converged
   /// state (law.min_half_angle_sine; PHYSICS.md: clamp and count); 0 for a local law.
   int clamped_angles = 0;
+  /// The previous frame met only the absolute force floor (below jamming): the solve
+  /// started as EquilibriumState::unloaded.
+  bool started_unloaded = false;
   double seconds = 0.0;  ///< wall time of the step
 };
 
