@@ -9,6 +9,7 @@ add_executable(gcm-simulate
 target_link_libraries(gcm-simulate PRIVATE gcm::solver gcm::io fmt::fmt nlohmann_json::nlohmann_json
                                            OpenMP::OpenMP_CXX)
 gcm_set_warnings(gcm-simulate)
+target_include_directories(gcm-simulate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 install(TARGETS gcm-simulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(gcm_deposit)
 add_subdirectory(gcm_export)

@@ -16,6 +16,7 @@
 #include "gcm/io/provenance.hpp"
 #include "progress.hpp"
 #include "run_source.hpp"
+#include "wait_policy.hpp"
 
 namespace {
 
@@ -74,6 +75,7 @@ bool same_directory(const std::filesystem::path& a, const std::filesystem::path&
 }  // namespace
 
 int main(int argc, char** argv) {
+  gcm::apps::use_passive_wait_policy(argv);
   namespace analysis = gcm::analysis;
   std::vector<std::filesystem::path> run_dirs, references;
   std::filesystem::path out;
@@ -90,8 +92,9 @@ int main(int argc, char** argv) {
         fmt::print("{}", kUsage);
         return 0;
       } else if (arg == "--version") {
-        fmt::print("gcm-analyze {} (commit {}, {})\n", gcm::io::gcm_version(),
-                   gcm::io::gcm_git_commit(), gcm::io::compiler_description());
+        fmt::print("gcm-analyze {} (commit {}, {})\nOpenMP wait policy: {}\n",
+                   gcm::io::gcm_version(), gcm::io::gcm_git_commit(),
+                   gcm::io::compiler_description(), gcm::apps::wait_policy());
         return 0;
       } else if (arg == "--out") {
         out = value();

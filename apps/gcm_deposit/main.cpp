@@ -21,6 +21,7 @@
 #include "gcm/io/config_io.hpp"
 #include "gcm/io/packing_io.hpp"
 #include "gcm/solver/deposition.hpp"
+#include "wait_policy.hpp"
 
 namespace {
 
@@ -248,6 +249,7 @@ Request request_from_config(const std::string& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gcm::apps::use_passive_wait_policy(argv);
   try {
     std::map<std::string, std::string, std::less<>> radius_given;
     std::optional<std::string> config_file;

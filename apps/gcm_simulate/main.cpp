@@ -15,6 +15,7 @@
 #include "gcm/solver/stop_request.hpp"
 #include "progress.hpp"
 #include "simulation.hpp"
+#include "wait_policy.hpp"
 
 namespace {
 
@@ -102,6 +103,7 @@ void on_stop_signal(int number) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gcm::apps::use_passive_wait_policy(argv);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   gcm::apps::SimulationRequest request;
@@ -119,8 +121,9 @@ int main(int argc, char** argv) {
         fmt::print("{}", kUsage);
         return 0;
       } else if (arg == "--version") {
-        fmt::print("gcm-simulate {} (commit {}, {})\n", gcm::io::gcm_version(),
-                   gcm::io::gcm_git_commit(), gcm::io::compiler_description());
+        fmt::print("gcm-simulate {} (commit {}, {})\nOpenMP wait policy: {}\n",
+                   gcm::io::gcm_version(), gcm::io::gcm_git_commit(),
+                   gcm::io::compiler_description(), gcm::apps::wait_policy());
         return 0;
       } else if (arg == "--config") {
         config_file = value();

@@ -647,5 +647,25 @@ TEST(CommandLine, HelpAndVersionExitZero) {
   EXPECT_TRUE(version.out.starts_with("gcm-simulate ")) << version.out;
 }
 
+// Started without OMP_WAIT_POLICY the program runs itself again with it passive (libgomp
+// reads it before main); a policy the user set stands.
+TEST(CommandLine, WaitPolicyIsPassiveUnlessTheUserChoseOne) {
+  const ScratchDir scratch;
+  const char* before = std::getenv("OMP_WAIT_POLICY");
+  const std::string saved = before != nullptr ? before : "";
+  unsetenv("OMP_WAIT_POLICY");
+  const Outcome unset = run_simulate({"--version"}, scratch.path());
+  setenv("OMP_WAIT_POLICY", "active", 1);
+  const Outcome active = run_simulate({"--version"}, scratch.path());
+  if (before != nullptr) {
+    setenv("OMP_WAIT_POLICY", saved.c_str(), 1);
+  } else {
+    unsetenv("OMP_WAIT_POLICY");
+  }
+  EXPECT_TRUE(unset.exited && unset.exit_code == 0) << unset.describe();
+  EXPECT_NE(unset.out.find("OpenMP wait policy: passive"), std::string::npos) << unset.out;
+  EXPECT_NE(active.out.find("OpenMP wait policy: active"), std::string::npos) << active.out;
+}
+
 }  // namespace
 }  // namespace gcm::apps::testing
