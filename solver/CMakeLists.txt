@@ -6,6 +6,7 @@ gcm_add_module(solver
     src/deposition.cpp
     src/equilibrium.cpp
     src/equilibrium_detail.cpp
+    src/fire_newton.cpp
     src/hertz_law.cpp
     src/mechanics.cpp
     src/neighbour_search.cpp

@@ -15,6 +15,11 @@ inline double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// Mean particle radius of a network, m (0 without particles).
+inline double mean_radius(const ContactNetwork& network) {
+  return network.particle_count() > 0 ? network.radius.mean() : 0.0;
+}
+
 inline Eigen::Map<const Eigen::VectorXd> flat(const Eigen::Matrix3Xd& matrix) {
   return {matrix.data(), matrix.size()};
 }

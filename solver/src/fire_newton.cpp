@@ -1,0 +1,687 @@
+#include "fire_newton.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+
+#include "equilibrium_detail.hpp"
+#include "gcm/solver/nonlocal_tangent.hpp"
+#include "gcm/solver/stop_request.hpp"
+#include "gmres.hpp"
+#include "reduction.hpp"
+
+namespace gcm::solver::detail {
+namespace {
+
+// Newton steps in a row that were rejected, capped by the trust region or slow before a
+// relaxation phase starts. A slow step lowered max |net force| by less than kSlowStep:
+// the staggered nonlocal iteration (gNL frozen over a step, no dgNL/dx in the model) can
+// converge linearly at a rate near 1 with every step accepted and uncapped. On the
+// 100-sphere bed of `reproduce-paper.sh --spheres 100` (nonlocal, nu 0.35, rho 0.58) it
+// lowered the residual by 1.5 % per step from 1e-5, so the step ran out of its 200
+// Newton steps in every bisection and the run failed; its healthy linear rate on the
+// 800-sphere reference runs is about 0.5 (30 steps for ten decades).
+constexpr int kStallSteps = 5;
+constexpr double kSlowStep = 0.9;
+
+// Newton steps without a 10 % lower max |net force|, once the FIRE budget is spent,
+// before the solve gives up (Termination::stalled).
+constexpr int kNoProgressSteps = 20;
+
+// The harmonic relaxation of a packing below jamming runs in windows of kRelaxationWindow
+// FIRE iterations, the law's criterion checked every kCheckEvery, and earns another
+// window while the last one brought its lowest energy below kSurrogateProgress x the
+// lowest before. A packing that can still rearrange sheds its overlaps geometrically
+// until it meets the criterion; one that has jammed keeps a positive energy, stops
+// earning windows and goes on to Newton from near its jammed state. At the jamming step
+// of a 10,000-sphere bed (rho 0.612 -> 0.615) the energy fell by 0.5-0.87 per window for
+// 173,000 iterations and met the floor (28,500 contacts left at the end, for 30,000
+// degrees of freedom), where Hertz FIRE after one window would have needed millions
+// (its forces fall only as a power of time there). The next step (rho 0.618) levelled
+// off with 30,490 contacts: jammed. Whether the contacts outnumber the degrees of
+// freedom does not tell the two apart early: the 40,000-sphere bed at rho 0.622 had
+// 118,691 contacts for 118,467 after one window, and its energy still fell 15-fold.
+constexpr int kRelaxationWindow = 5000;
+constexpr double kSurrogateProgress = 0.9;
+constexpr int kCheckEvery = 10;
+
+// FIRE on the law's energy is charged only for windows of kRelaxationWindow iterations
+// that made no progress: a window that lowered the lowest energy by kCreepProgress
+// (relative), or halved the lowest max |net force|, gives its iterations back to the
+// budget. At the jamming point the packing is marginal and creeps through
+// rearrangements: at the first jammed step of a 10,000-sphere bed (rho 0.615 -> 0.618)
+// Hertz FIRE lowered the energy by 0.07-13 % per window for 300,000-410,000 iterations
+// (332,696 in the run; the contacts going from 30,800 to 29,900 and back to 30,040)
+// before it found the jammed minimum, from where Newton converged in a few steps; with
+// a fixed budget of 50,000 the step stalled, was bisected into steps that met the same
+// marginal state, and had not converged after an hour.
+constexpr double kCreepProgress = 1e-4;
+constexpr double kCreepForceProgress = 0.5;
+
+// During FIRE under the nonlocal law gNL is solved to kFixedPointForcing x the last
+// relative residual (max |net force| / mean P), and never looser than
+// kFixedPointLoosest: a relative gNL error tau moves a contact force by about
+// 1.5 tau max(g) / g, so the net forces by tens of tau mean P.
+constexpr double kFixedPointForcing = 1e-3;
+constexpr double kFixedPointLoosest = 1e-4;
+
+// ... and not at every FIRE iteration: between solves gNL stays frozen (the paper's
+// staggered strategy, as in the Newton steps), and the next solve comes after as many
+// iterations as keep the drift of gNL, max |gNL change| / max (g + gNL), below
+// kStaleForcing x the relative residual (the drift is taken as linear in the
+// iterations, from the last interval; at most doubled, at most kMostFrozen). The
+// criterion and every hand-over still use gNL solved exactly. On the 800-sphere
+// nonlocal reference runs this cut the fixed-point iterations 3-6 fold and the run
+// time 4-5 fold (bench/RESULTS.md, round 12); a fixed interval of 20 made one step
+// of them take 524,000 FIRE iterations, one of 10 none.
+constexpr double kStaleForcing = 0.1;
+constexpr int kMostFrozen = 32;
+
+// The Newton model: the exact stiffness on the load-bearing backbone, the convex one
+// at particles with fewer than four contacts (see Stiffness::backbone). The exact
+// model everywhere stops CG at the first unstable particle; the convex one everywhere
+// converges only linearly on jammed packings (rate 0.94 per step measured on the
+// example bed at rho 0.63), because the geometric term softens their low modes.
+constexpr Stiffness kModel = Stiffness::backbone;
+
+// The exact nonlocal Jacobian (dgNL/dx with the change of the compliance with the
+// angles, nonlocal_tangent.hpp) is used below this relative residual; above it, where
+// the trust region caps the steps anyway, the frozen model's truncated CG is cheaper:
+// on a step of the 800-sphere reference run (rho 0.70 -> 0.74) GMRES took 500-2,750
+// iterations per capped step at residuals about 1, and 33-76 per step once below 1e-4,
+// where it converged quadratically (residual 7e-6, 3e-9, 2e-12) while the frozen model
+// stalled (30 Newton steps, 6 FIRE phases).
+constexpr double kCoupledBelow = 0.1;
+
+// The least Levenberg-Marquardt shift of the coupled model after a poor step (relative
+// to the particle stiffness); it grows 4x per poor step and falls 4x per good one.
+constexpr double kLeastShift = 1e-3;
+
+// Krylov vectors GMRES keeps before it restarts (memory: that many 3N vectors, 190 MB
+// at 40,000 spheres); 40 stagnated for minutes on a 40,000-sphere step.
+constexpr int kGmresRestart = 200;
+
+// Inverses of the diagonal blocks of H, made positive definite: an indefinite or
+// empty block (a rattler, a particle held by one contact) gets its eigenvalues
+// replaced by max(|lambda|, floor).
+std::vector<Eigen::Matrix3d> block_jacobi(const ContactNetwork& network,
+                                          const Mechanics& mechanics) {
+  std::vector<Eigen::Matrix3d> blocks = hessian_diagonal_blocks(network, mechanics);
+  double scale = 0.0;
+  for (const auto& block : blocks) scale = std::max(scale, block.diagonal().maxCoeff());
+  const double floor = scale > 0.0 ? 1e-8 * scale : 1.0;
+#pragma omp parallel for schedule(static) if (static_cast <int>(blocks.size()) >= \
+                                              detail::grain().parallel_min)
+  for (int p = 0; p < static_cast<int>(blocks.size()); ++p) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(blocks[p]);
+    const Eigen::Vector3d inverse = eigen.eigenvalues().cwiseAbs().cwiseMax(floor).cwiseInverse();
+    blocks[p] = eigen.eigenvectors() * inverse.asDiagonal() * eigen.eigenvectors().transpose();
+  }
+  return blocks;
+}
+
+void apply_blocks(const std::vector<Eigen::Matrix3d>& blocks, const Eigen::VectorXd& v,
+                  Eigen::VectorXd& y) {
+  y.resize(v.size());
+#pragma omp parallel for schedule(static) if (static_cast <int>(blocks.size()) >= \
+                                              detail::grain().parallel_min)
+  for (int p = 0; p < static_cast<int>(blocks.size()); ++p) {
+    y.segment<3>(3 * p) = blocks[p] * v.segment<3>(3 * p);
+  }
+}
+
+struct CgResult {
+  Eigen::VectorXd step;
+  int iterations = 0;
+  bool converged = false;  // reached the linear tolerance: an inexact Newton step
+  bool steepest = false;   // negative curvature at once: the preconditioned gradient
+};
+
+// Truncated preconditioned CG for H s = rhs (block Jacobi). On negative curvature
+// it returns the iterate so far, which already decreases the model more than the
+// Cauchy point; following an unstable mode instead (a particle sliding off a single
+// contact) mostly walks particles into their neighbours. Negative curvature at the
+// first iteration leaves the preconditioned gradient, a descent direction to be
+// scaled by the caller. `product(v, y)` sets y = H v (the frozen or the coupled model).
+template <typename Product>
+CgResult truncated_cg(const ContactNetwork& network, const Mechanics& mechanics, Product&& product,
+                      const Eigen::VectorXd& rhs, double relative_tolerance, int max_iterations) {
+  const auto preconditioner = block_jacobi(network, mechanics);
+  CgResult result;
+  Eigen::VectorXd& s = result.step;
+  s.setZero(rhs.size());
+  Eigen::VectorXd r = rhs, z, p, hp;
+  apply_blocks(preconditioner, r, z);
+  p = z;
+  double rz = detail::dot(r, z);
+  const double target = relative_tolerance * std::sqrt(detail::dot(rhs, rhs));
+  for (int k = 0; k < max_iterations; ++k) {
+    result.iterations = k + 1;
+    product(p, hp);
+    const double curvature = detail::dot(p, hp);
+    if (curvature <= 0.0) {
+      if (k == 0) {
+        s = p;
+        result.steepest = true;
+      }
+      return result;
+    }
+    const double alpha = rz / curvature;
+    s += alpha * p;
+    r -= alpha * hp;
+    if (std::sqrt(detail::dot(r, r)) <= target) {
+      result.converged = true;
+      return result;
+    }
+    apply_blocks(preconditioner, r, z);
+    const double rz_next = detail::dot(r, z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return result;
+}
+
+// Runs body(i) for every i in [0, count), split over the threads: each i is its own
+// operation (an entry of a vector, a particle), so the split does not change a bit.
+template <typename Body>
+void for_each_index(Eigen::Index count, Body&& body) {
+#pragma omp parallel for schedule(static) if (count >= detail::grain().parallel_min)
+  for (Eigen::Index i = 0; i < count; ++i) body(i);
+}
+
+// How many FIRE iterations gNL may stay frozen after a solve that followed `interval`
+// frozen ones: the drift of gNL over them (relative to the largest overlap) scaled
+// linearly to kStaleForcing x `residual`, at most doubled and within [1, kMostFrozen];
+// `current` when a rebuild renumbered the contacts (no drift to measure). For Hertz gNL
+// never drifts: the interval grows to kMostFrozen. O(M).
+int next_refresh_interval(const EquilibriumState& state, const std::vector<double>& before,
+                          int interval, int current, double residual) {
+  if (before.size() != state.nonlocal.size()) return current;
+  double drift = 0.0, largest = 0.0;
+  for (std::size_t c = 0; c < before.size(); ++c) {
+    drift = std::max(drift, std::abs(state.nonlocal[c] - before[c]));
+    largest = std::max(largest, state.network.gap[c] + state.nonlocal[c]);
+  }
+  const double relative = largest > 0.0 ? drift / largest : 0.0;
+  const double allowed = 2.0 * interval;
+  const double next =
+      relative > 0.0 ? std::min(allowed, interval * kStaleForcing * residual / relative) : allowed;
+  return std::clamp(static_cast<int>(next), 1, kMostFrozen);
+}
+}  // namespace
+
+EquilibriumSummary solve_by_fire_newton(EquilibriumState& state, const ContactLaw& law,
+                                        const EquilibriumOptions& options,
+                                        const ProgressCallback& progress) {
+  const auto start = Clock::now();
+  EquilibriumSummary summary;
+  summary.threads_requested = options.threads;
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  summary.threads_used = omp_get_max_threads();
+
+  const double radius = mean_radius(state.network);
+  const double floor = force_floor(state.network, options);
+  const double max_trust = radius;
+  double trust = options.trust_radius * radius;
+
+  auto solve_nonlocal = [&](double tolerance = 0.0) {
+    const auto t0 = Clock::now();
+    NonlocalSummary result = law.solve_nonlocal(state.network, state.nonlocal, tolerance);
+    summary.seconds_nonlocal += seconds_since(t0);
+    summary.nonlocal_iterations += result.iterations;
+    return result;
+  };
+  auto report_progress = [&]() {
+    if (!progress) return;
+    summary.seconds = seconds_since(start);
+    progress(summary);
+  };
+  auto finish = [&](Termination termination, std::string message) {
+    // One evaluation per Newton trial and per FIRE iteration.
+    summary.force_evaluations = summary.iterations + summary.relaxation_iterations;
+    summary.termination = termination;
+    summary.message = std::move(message);
+    summary.seconds = seconds_since(start);
+    return summary;
+  };
+  // The criterion is always the law's forces, whatever a phase minimises.
+  auto measure_of = [&](const Mechanics& mechanics) {
+    detail::measure_criterion(mechanics, options.force_tolerance, floor, summary);
+  };
+  auto measure = [&]() { measure_of(state.mechanics); };
+
+  // gNL at the current positions, then the Newton model there; false (and the reason in
+  // `failure`) when the fixed point has no solution.
+  std::string failure;
+  auto refresh_nonlocal_and_model = [&]() {
+    if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
+      evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+      measure();
+      failure = nonlocal.message;
+      return false;
+    }
+    evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+    measure();
+    return true;
+  };
+
+  refresh_network(state, summary);
+  if (!refresh_nonlocal_and_model()) return finish(Termination::no_nonlocal_equilibrium, failure);
+  summary.initial_residual = summary.residual;
+  const double initial_force = std::max(summary.max_net_force, 1e-300);
+
+  // FIRE relaxation (Bitzek et al. 2006, with the FIRE 2.0 corrections of Guenole et
+  // al. 2020) for the stretches where Newton's quadratic model fails because contacts
+  // open and close within a step. The mass of a particle is its own stiffness, so the
+  // time step is dimensionless, a fraction of the local period whatever the units
+  // and loads. Masses grow at once when a contact closes (stability) and are
+  // re-estimated at every restart, so that they follow the stiffness down as the
+  // overlaps relax (Hertz: sqrt(delta)); frozen masses slowed the last decades of
+  // near-jamming relaxations by the square root of the stiffness ratio.
+  int relaxation_budget = options.relaxation_iterations;
+  // Each phase aims 10x lower than the last: if Newton keeps stalling, FIRE alone
+  // finishes the solve.
+  double relaxation_target = options.relaxation_target;
+  Mechanics law_mechanics;
+  auto relax = [&](Potential potential) -> bool {
+    const bool surrogate = potential == Potential::harmonic;
+    // The surrogate's first window draws on the FIRE budget; the windows it earns by its
+    // progress do not.
+    int budget = surrogate ? std::min(kRelaxationWindow, relaxation_budget) : relaxation_budget;
+    bool first_window = true;
+    double lowest_energy = INFINITY, lowest_before_window = state.mechanics.energy;
+    // The law's windows: progress in energy or in max |net force| refunds the window.
+    double lowest_force = summary.max_net_force, lowest_force_before_window = lowest_force;
+    int window_iterations = 0;
+    // FIRE iterations since gNL was last solved, and how many to wait before the next.
+    int frozen_for = 0, refresh_interval = 1;
+    std::vector<double> nonlocal_before;
+    const int particles = state.network.particle_count();
+    Eigen::VectorXd mass;
+    local_stiffness(state.mechanics, mass);
+    // Time steps in units of the local period (masses = local stiffness). With these
+    // masses the largest eigenvalue of M^-1 H is about 2 (Gershgorin), so velocity
+    // Verlet is stable below dt = 2 / sqrt(2) = 1.41; 1.0 keeps a margin. Measured on
+    // the demo's steps 21-40: 23 % fewer iterations than 0.5; 1.3 lost a jamming step.
+    constexpr double kStep = 0.1, kMaxStep = 1.0, kMinStep = 0.005, kAlpha = 0.25;
+    constexpr int kDelay = 20;
+    double dt = kStep, alpha = kAlpha;
+    int positive = 0;
+    Eigen::VectorXd velocity = Eigen::VectorXd::Zero(3 * particles);
+    // The positions as one vector of 3N entries (nothing resizes them during a phase).
+    double* const position = state.positions.data();
+    // A stop request ends the phase where it is; the Newton loop then reports it.
+    while (budget > 0 && !stop_requested()) {
+      --budget;
+      if (!surrogate || first_window) --relaxation_budget;
+      if (++summary.relaxation_iterations % kProgressEvery == 0) report_progress();
+      const Eigen::Map<const Eigen::VectorXd> force = flat(state.mechanics.net_force);
+      const double power = detail::dot(force, velocity);
+      if (power >= 0.0) {
+        if (++positive > kDelay) {
+          dt = std::min(1.1 * dt, kMaxStep);
+          alpha *= 0.99;
+        }
+      } else {
+        positive = 0;
+        local_stiffness(state.mechanics, mass);
+        dt = std::max(0.5 * dt, kMinStep);
+        alpha = kAlpha;
+        const double back = 0.5 * dt;
+        for_each_index(velocity.size(), [&](Eigen::Index a) {
+          position[a] -= back * velocity[a];
+          velocity[a] = 0.0;
+        });
+      }
+      for_each_index(velocity.size(),
+                     [&](Eigen::Index a) { velocity[a] += dt * (force[a] / mass[a]); });
+      if (power >= 0.0) {
+        const double force_norm = std::sqrt(detail::dot(force, force));
+        if (force_norm > 0.0) {
+          const double keep = 1.0 - alpha;
+          const double mix = alpha * std::sqrt(detail::dot(velocity, velocity)) / force_norm;
+          for_each_index(velocity.size(), [&](Eigen::Index a) {
+            velocity[a] = keep * velocity[a] + mix * force[a];
+          });
+        }
+      }
+      for_each_index(velocity.size(), [&](Eigen::Index a) { position[a] += dt * velocity[a]; });
+      const int rebuilds_before = summary.neighbour_rebuilds;
+      refresh_network(state, summary);
+      if (surrogate) {
+        // gNL stays frozen; the law's criterion is checked every kCheckEvery steps.
+        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics,
+                           potential);
+        local_stiffness(state.mechanics, mass, /*raise=*/true);
+        if (!std::isfinite(state.mechanics.max_net_force())) return false;
+        lowest_energy = std::min(lowest_energy, state.mechanics.energy);
+        // Another window while the last one removed overlaps.
+        if (budget == 0 && lowest_energy < kSurrogateProgress * lowest_before_window) {
+          budget = kRelaxationWindow;
+          first_window = false;
+          lowest_before_window = lowest_energy;
+        }
+        if (summary.relaxation_iterations % kCheckEvery == 0) {
+          evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, law_mechanics);
+          measure_of(law_mechanics);
+          if (summary.max_net_force <= summary.force_threshold) break;
+        }
+        continue;
+      }
+      // gNL only as exact as the forces it feeds: to kFixedPointForcing of the last
+      // residual (an inexact evaluation, like inexact Newton's forcing term), exact
+      // before the phase may end. On the 400-sphere example the fixed point to 1e-12 at
+      // every FIRE iteration was 97 % of the nonlocal run's fixed-point iterations.
+      // The law's forces at gNL to `tolerance`; false when gNL or the forces fail.
+      auto evaluate_law = [&](double tolerance) {
+        if (!solve_nonlocal(tolerance).converged) return false;
+        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+        measure();
+        return std::isfinite(summary.max_net_force);
+      };
+      auto relaxed = [&]() {
+        return summary.max_net_force <=
+               std::max(summary.force_threshold, relaxation_target * summary.mean_contact_force);
+      };
+      // A rebuild gives new contacts gNL = 0: solve at once.
+      if (++frozen_for >= refresh_interval || summary.neighbour_rebuilds != rebuilds_before) {
+        const double residual_before = summary.residual;
+        nonlocal_before = state.nonlocal;
+        if (!evaluate_law(std::min(kFixedPointForcing * residual_before, kFixedPointLoosest))) {
+          return false;
+        }
+        refresh_interval = next_refresh_interval(state, nonlocal_before, frozen_for,
+                                                 refresh_interval, residual_before);
+        frozen_for = 0;
+      } else {
+        evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics);
+        measure();
+        if (!std::isfinite(summary.max_net_force)) return false;
+      }
+      local_stiffness(state.mechanics, mass, /*raise=*/true);
+      if (relaxed()) {
+        if (!evaluate_law(0.0)) return false;
+        if (relaxed()) break;
+      }
+      lowest_energy = std::min(lowest_energy, state.mechanics.energy);
+      lowest_force = std::min(lowest_force, summary.max_net_force);
+      if (++window_iterations == kRelaxationWindow) {
+        if (lowest_energy < (1.0 - kCreepProgress) * lowest_before_window ||
+            lowest_force < kCreepForceProgress * lowest_force_before_window) {
+          relaxation_budget += kRelaxationWindow;
+          budget += kRelaxationWindow;
+        }
+        window_iterations = 0;
+        lowest_before_window = lowest_energy;
+        lowest_force_before_window = lowest_force;
+      }
+    }
+    // After the surrogate the caller refreshes gNL and evaluates the model itself.
+    if (surrogate) return true;
+    relaxation_target *= 0.1;
+    // The budget may have ended on a loose gNL: the model and criterion need the exact one
+    // (one fixed-point iteration when the phase ended relaxed, already exact).
+    if (!solve_nonlocal().converged) return false;
+    evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+    measure();
+    return true;
+  };
+
+  // A packing that carried no load before the punch moved (below jamming) first
+  // relaxes on the harmonic surrogate (mechanics.hpp, Potential): its stiffness does
+  // not vanish at contact, so the overlaps the move created go about twice as fast as
+  // on the Hertz energy (measured on the paper's 40,000-sphere bed below jamming), and
+  // a packing without overlaps is the Hertz equilibrium there. Jammed packings go
+  // straight to Newton.
+  if (state.unloaded && summary.max_net_force > summary.force_threshold) {
+    evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, state.mechanics,
+                       Potential::harmonic);
+    if (!relax(Potential::harmonic)) {
+      return finish(Termination::non_finite, "NaN or Inf in the positions or forces");
+    }
+    // gNL was frozen: the criterion holds only at the refreshed gNL.
+    if (!refresh_nonlocal_and_model()) {
+      return finish(Termination::no_nonlocal_equilibrium, failure);
+    }
+  }
+
+  Mechanics trial;
+  NonlocalTangent tangent;
+  double shift = 0.0;  // Levenberg-Marquardt shift of the coupled model
+  Eigen::Matrix3Xd trial_positions;
+  Eigen::VectorXd hs;
+  std::vector<double> nonlocal_before;
+  int stalled = 0;
+  double best_force = INFINITY;
+  int last_progress = 0;
+  for (;;) {
+    if (!std::isfinite(summary.max_net_force) || !state.positions.allFinite()) {
+      return finish(Termination::non_finite, "NaN or Inf in the positions or forces");
+    }
+    if (summary.max_net_force <= summary.force_threshold) {
+      return finish(Termination::converged,
+                    fmt::format("max net force {:.3e} N <= {:.3e} N", summary.max_net_force,
+                                summary.force_threshold));
+    }
+    if (stop_requested()) {
+      return finish(Termination::interrupted,
+                    fmt::format("stop requested: max net force {:.3e} N > {:.3e} N",
+                                summary.max_net_force, summary.force_threshold));
+    }
+    // With the FIRE budget spent nothing else can rescue a stalled Newton: give up
+    // after kNoProgressSteps steps that did not lower the residual by 10 % (at the
+    // jamming step of a 10,000-sphere bed Newton ground through 195 such steps).
+    if (summary.max_net_force < 0.9 * best_force) {
+      best_force = summary.max_net_force;
+      last_progress = summary.iterations;
+    }
+    if (relaxation_budget <= 0 && summary.iterations - last_progress >= kNoProgressSteps) {
+      return finish(Termination::stalled,
+                    fmt::format("no progress in {} Newton steps after the FIRE budget ({} "
+                                "iterations) was spent: max net force {:.3e} N > {:.3e} N",
+                                kNoProgressSteps, options.relaxation_iterations,
+                                summary.max_net_force, summary.force_threshold));
+    }
+    if (summary.iterations >= options.max_iterations) {
+      return finish(
+          Termination::max_iterations,
+          fmt::format("no equilibrium after {} Newton steps: max net force {:.3e} N > "
+                      "{:.3e} N",
+                      summary.iterations, summary.max_net_force, summary.force_threshold));
+    }
+    ++summary.iterations;
+    // After an accepted step: capped or slow steps, one after another, mean Newton is far
+    // from its quadratic regime; count them like rejections.
+    const double force_before_step = summary.max_net_force;
+    auto count_accepted = [&](bool capped_step) {
+      measure();
+      const bool slow = summary.max_net_force > kSlowStep * force_before_step;
+      stalled = capped_step || slow ? stalled + 1 : 0;
+    };
+
+    // Inexact Newton: the linear tolerance tightens as the residual falls.
+    const Eigen::VectorXd force = flat(state.mechanics.net_force);
+    const double forcing =
+        std::min(options.linear_tolerance, std::sqrt(summary.max_net_force / initial_force));
+    const auto t0 = Clock::now();
+    // The coupled model where the law has one and its linearised fixed point is stable;
+    // where it is not (I - S indefinite), this step falls back to frozen gNL.
+    bool coupled = options.coupled_tangent && summary.residual < kCoupledBelow &&
+                   tangent.build(state.network, state.mechanics, law);
+    const int failures_before = summary.tangent_failures;
+    auto product = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) {
+      if (coupled) {
+        const NonlocalTangent::Summary inner = tangent.apply(state.network, state.mechanics, v, y);
+        summary.tangent_iterations += inner.iterations;
+        if (inner.ok) return;
+        coupled = false;
+        ++summary.tangent_failures;
+      }
+      apply_hessian(state.network, state.mechanics, v, y);
+    };
+    CgResult cg;
+    if (coupled) {
+      // The exact Jacobian is not symmetric: GMRES, block-Jacobi preconditioned.
+      const auto preconditioner = block_jacobi(state.network, state.mechanics);
+      auto precondition = [&](const Eigen::VectorXd& v, Eigen::VectorXd& z) {
+        apply_blocks(preconditioner, v, z);
+      };
+      // Levenberg-Marquardt: H + shift K_p, K_p the particle stiffness, damps the soft
+      // modes along which a plain Newton step ran off at 40,000 spheres.
+      auto shifted = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) {
+        product(v, y);
+        if (shift == 0.0) return;
+        const Eigen::VectorXd& stiffness = state.mechanics.particle_stiffness;
+        for_each_index(v.size(), [&](Eigen::Index a) { y[a] += shift * stiffness[a / 3] * v[a]; });
+      };
+      detail::GmresResult krylov =
+          detail::gmres(shifted, precondition, force, std::max(forcing, 1e-12),
+                        options.max_linear_iterations, kGmresRestart);
+      cg.step = std::move(krylov.solution);
+      cg.iterations = krylov.iterations;
+      cg.converged = krylov.converged;
+    } else {
+      cg = truncated_cg(state.network, state.mechanics, product, force, std::max(forcing, 1e-12),
+                        options.max_linear_iterations);
+    }
+    if (summary.tangent_failures > failures_before) {
+      // A failure inside the CG mixed the two models: solve again with the frozen one.
+      summary.linear_iterations += cg.iterations;
+      cg = truncated_cg(state.network, state.mechanics, product, force, std::max(forcing, 1e-12),
+                        options.max_linear_iterations);
+    }
+    summary.seconds_linear += seconds_since(t0);
+    summary.linear_iterations += cg.iterations;
+
+    // The trust region bounds the displacement of each particle, not the norm of the
+    // whole step: a 2-norm radius shrinks every particle's share as 1/sqrt(N), and the
+    // moves that break the model are those of single soft particles running into
+    // neighbours the model does not know. The steepest-descent direction is scaled
+    // as a whole; a Newton step has its large moves shortened one by one, unless that
+    // spoils the descent.
+    Eigen::VectorXd step = cg.step;
+    const double unscaled_move = largest_move(step);
+    bool capped = false;
+    auto scale_to_trust = [&]() {
+      step = cg.step * (trust / unscaled_move);
+      capped = true;
+    };
+    if (cg.steepest && unscaled_move > 0.0) {
+      scale_to_trust();
+    } else {
+      capped = cap_moves(step, trust);
+    }
+    // The decrease the model predicts for `step` (hs = H step): of the energy for the
+    // frozen model; of the merit |F|^2 / 2 for the coupled one, whose forces derive from
+    // no energy, with the linear model F - H s.
+    auto model_decrease = [&]() {
+      if (!coupled) return detail::dot(force, step) - 0.5 * detail::dot(step, hs);
+      const Eigen::VectorXd model_residual = force - hs;
+      return 0.5 * (detail::dot(force, force) - detail::dot(model_residual, model_residual));
+    };
+    product(step, hs);
+    double predicted = model_decrease();
+    if (capped && !(predicted > 0.0) && unscaled_move > 0.0) {
+      scale_to_trust();
+      product(step, hs);
+      predicted = model_decrease();
+    }
+    const double move = largest_move(step);
+
+    // Trial point: at frozen gNL for the staggered model, at gNL solved there for the
+    // coupled one (its model predicts the forces with gNL following).
+    trial_positions = state.positions;
+    Eigen::Map<Eigen::VectorXd>(trial_positions.data(), trial_positions.size()) += step;
+    std::swap(state.positions, trial_positions);
+    refresh_network(state, summary);
+    bool trial_solved = true;
+    if (coupled) {
+      nonlocal_before = state.nonlocal;
+      trial_solved = solve_nonlocal().converged;
+    }
+    evaluate_mechanics(state.network, state.nonlocal, Stiffness::none, trial);
+    const double energy_now = state.mechanics.energy;
+    double actual = energy_now - trial.energy;
+    // Near convergence the energy difference drowns in round-off: use the
+    // trapezoidal work of the forces along the step instead (exact for quadratics).
+    if (coupled) {
+      actual = 0.5 * (detail::dot(force, force) -
+                      detail::dot(flat(trial.net_force), flat(trial.net_force)));
+    } else if (std::abs(predicted) < 1e-10 * std::abs(energy_now)) {
+      actual = 0.5 * (detail::dot(force, step) + detail::dot(flat(trial.net_force), step));
+    }
+    const double ratio = predicted > 0.0 && trial_solved ? actual / predicted : -1.0;
+    if (coupled)
+      shift = ratio < 0.25   ? std::max(4.0 * shift, kLeastShift)
+              : ratio > 0.75 ? (shift > 4.0 * kLeastShift ? 0.25 * shift : 0.0)
+                             : shift;
+
+    if (ratio < 0.25) {
+      trust = 0.25 * move;
+    } else if (ratio > 0.75 && capped) {
+      trust = std::min(2.0 * trust, max_trust);
+    }
+    bool accepted = ratio > 1e-4 && std::isfinite(trial.energy);
+    if (accepted && coupled) {
+      std::swap(state.mechanics, trial);
+      evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+      count_accepted(capped);
+    } else if (coupled) {
+      // Back to the gNL of the restored positions (the refresh below carries it over a
+      // rebuild of the network).
+      state.nonlocal.swap(nonlocal_before);
+    } else if (accepted) {
+      const double force_before = std::sqrt(detail::dot(force, force));
+      const double force_trial =
+          std::sqrt(detail::dot(flat(trial.net_force), flat(trial.net_force)));
+      nonlocal_before = state.nonlocal;
+      std::swap(state.mechanics, trial);
+      if (NonlocalSummary nonlocal = solve_nonlocal(); !nonlocal.converged) {
+        measure();
+        return finish(Termination::no_nonlocal_equilibrium, nonlocal.message);
+      }
+      evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+      const Eigen::VectorXd refreshed = flat(state.mechanics.net_force);
+      const double force_after = std::sqrt(detail::dot(refreshed, refreshed));
+      // The step is taken at frozen gNL; when refreshing gNL undoes more than the step
+      // gained, the staggered iteration is overshooting (its Jacobian lacks dgNL/dx):
+      // the step is rejected like one the energy refused. Never for Hertz, whose
+      // refresh changes nothing.
+      if (force_after > force_before && force_after > force_trial) {
+        accepted = false;
+        trust = std::min(trust, 0.25 * move);
+        state.nonlocal.swap(nonlocal_before);
+      } else {
+        count_accepted(capped);
+      }
+    }
+    if (!accepted) {
+      ++summary.rejected_steps;
+      std::swap(state.positions, trial_positions);
+      refresh_network(state, summary);
+      // The trial may have rebuilt the network: re-evaluate at the restored positions.
+      evaluate_mechanics(state.network, state.nonlocal, kModel, state.mechanics);
+      ++stalled;
+    }
+    report_progress();
+    if (stalled >= kStallSteps && relaxation_budget > 0) {
+      ++summary.relaxation_phases;
+      if (!relax(Potential::hertz)) {
+        return finish(std::isfinite(summary.max_net_force) ? Termination::no_nonlocal_equilibrium
+                                                           : Termination::non_finite,
+                      "relaxation failed: no nonlocal equilibrium or non-finite forces");
+      }
+      stalled = 0;
+      trust = options.trust_radius * radius;
+    } else if (trust < 1e-12 * radius) {
+      return finish(Termination::trust_region_collapsed,
+                    fmt::format("trust radius below 1e-12 R with max net force {:.3e} N",
+                                summary.max_net_force));
+    }
+  }
+}
+
+}  // namespace gcm::solver::detail
