@@ -128,14 +128,17 @@ class PreconditionedLbfgs {
     return result.converged;
   }
 
+  // Forces and energy only: the stiffness blocks are built when P is (factorize).
   void evaluate(Mechanics& mechanics) {
-    evaluate_mechanics(state_.network, state_.nonlocal, kPreconditioner, mechanics);
+    evaluate_mechanics(state_.network, state_.nonlocal, Stiffness::none, mechanics);
     ++summary_.force_evaluations;
     measure_criterion(mechanics, options_.force_tolerance, floor_, summary_);
   }
 
   bool factorize() {
     const auto t0 = Clock::now();
+    evaluate_mechanics(state_.network, state_.nonlocal, kPreconditioner, state_.mechanics);
+    ++summary_.force_evaluations;
     local_stiffness(state_.mechanics, scale_);
     ++summary_.factorizations;
     bool positive = true;

@@ -16,7 +16,7 @@ namespace gcm::solver::detail {
 /// H + shift diag(d) over the upper triangle, the pattern that of the network's candidate
 /// contacts (open ones hold zeros), so the symbolic factorisation is reused until the
 /// candidate list is rebuilt. Memory: 9 values per particle and per candidate pair, plus
-/// the factor (about 25x the matrix at 40,000 spheres; measured in bench/RESULTS.md).
+/// the factor (25x the matrix at 10,000 spheres, growing with N; bench/RESULTS.md, round 18).
 class SparseHessian {
  public:
   /// `incomplete`: an incomplete factor (cheaper to build and apply, approximate).
