@@ -64,6 +64,42 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ColumnCase{"hertz", 8.270534e-3, 4.135267e-3, 8.270534e-3},
                       ColumnCase{"nonlocal", 7.705761e-3, 3.852881e-3, 7.705761e-3}));
 
+// The V5 column solved by preconditioned L-BFGS from displaced centres, with a rattler
+// beside it (a sphere 3 R off the axis, clear of the column and the wall): each contact
+// carries the 1 N of
+// V5 (1e-6, the table's digits), and the rattler, which no force reaches and whose block
+// of the preconditioner couples to nothing, stays exactly where it was.
+TEST(PreconditionedLbfgs, ColumnWithARattlerCarriesOneNewtonV5) {
+  const int count = 4;
+  const double approach = 8.270534e-6;  // Hertz, PHYSICS.md V5
+  const double height = 2 * kRadius * count - count * approach;
+  Eigen::Matrix3Xd x = Eigen::Matrix3Xd::Zero(3, count + 1);
+  // Evenly spaced centres are the equilibrium: the solve starts with them moved along the
+  // axis by 0.3 of the approach, alternately up and down.
+  for (int k = 0; k < count; ++k) {
+    x(2, k) = (k + 0.5) * height / count + (k % 2 == 0 ? 0.3 : -0.3) * approach;
+  }
+  x.col(count) = Eigen::Vector3d(3 * kRadius, 0.0, 0.5 * height);
+  const Packing packing = test::packing_of(x, 0.35);
+  const Die die{.radius = 5 * kRadius, .z_lower = 0.0, .z_upper = height};
+  const auto law = make_contact_law("hertz");
+  EquilibriumOptions options;
+  options.strategy = EquilibriumStrategy::preconditioned_lbfgs;
+  EquilibriumState state(packing, die, *law, options);
+  const EquilibriumSummary summary = solve_equilibrium(state, *law, options);
+  ASSERT_TRUE(summary.converged()) << summary.brief_report() << " " << summary.message;
+  EXPECT_GT(summary.factorizations, 0) << "L-BFGS must have solved it, not FIRE-Newton";
+  EXPECT_EQ(summary.relaxation_iterations, 0);
+  int loaded = 0;
+  for (int c = 0; c < state.network.size(); ++c) {
+    if (state.mechanics.force[c] == 0.0) continue;
+    ++loaded;
+    EXPECT_NEAR(state.mechanics.force[c], 1.0, 1e-6);
+  }
+  EXPECT_EQ(loaded, count + 1);
+  EXPECT_TRUE(state.positions.col(count) == x.col(count)) << state.positions.col(count);
+}
+
 // The mirror identity of V5: a pair at overlap g carries the force of a wall contact
 // at g/2 for equal spheres. Checked through the Hertz column numbers above, here
 // directly on the coefficients' consequence: the wall overlap is half the pair overlap.
