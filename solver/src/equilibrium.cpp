@@ -88,8 +88,12 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   first.threads_used = omp_get_max_threads();
   detail::solve_by_preconditioned_lbfgs(state, law, options, progress, first);
   first.seconds = seconds_since(start);
-  if (first.termination != Termination::stalled) return first;
-  // Where L-BFGS stalls, FIRE-Newton goes on from its last point.
+  if (first.termination != Termination::stalled &&
+      first.termination != Termination::trust_region_collapsed) {
+    return first;
+  }
+  // Where L-BFGS stalls (or its preconditioner cannot be factorised), FIRE-Newton goes on
+  // from its last point.
   const auto continued = [&](const EquilibriumSummary& so_far) {
     if (!progress) return;
     EquilibriumSummary sum = so_far;
