@@ -61,23 +61,6 @@ bool unloaded(const Frame& frame, double floor, const EquilibriumOptions& option
   return active == 0 || options.force_tolerance * total / active <= floor;
 }
 
-void accumulate(EquilibriumSummary& total, const EquilibriumSummary& part) {
-  const EquilibriumSummary sum = total;
-  total = part;
-  total.iterations += sum.iterations;
-  total.rejected_steps += sum.rejected_steps;
-  total.linear_iterations += sum.linear_iterations;
-  total.nonlocal_iterations += sum.nonlocal_iterations;
-  total.tangent_iterations += sum.tangent_iterations;
-  total.tangent_failures += sum.tangent_failures;
-  total.neighbour_rebuilds += sum.neighbour_rebuilds;
-  total.relaxation_phases += sum.relaxation_phases;
-  total.relaxation_iterations += sum.relaxation_iterations;
-  total.seconds += sum.seconds;
-  total.seconds_linear += sum.seconds_linear;
-  total.seconds_nonlocal += sum.seconds_nonlocal;
-}
-
 }  // namespace
 
 std::vector<double> punch_schedule(const Packing& packing, const Die& bed_die,

@@ -73,6 +73,26 @@ NonlocalSummary evaluate_state(EquilibriumState& state, const ContactLaw& law) {
   evaluate_mechanics(state.network, state.nonlocal, Stiffness::exact, state.mechanics);
   return nonlocal;
 }
+
+void accumulate(EquilibriumSummary& total, const EquilibriumSummary& part) {
+  const EquilibriumSummary sum = total;
+  total = part;
+  total.iterations += sum.iterations;
+  total.rejected_steps += sum.rejected_steps;
+  total.force_evaluations += sum.force_evaluations;
+  total.factorizations += sum.factorizations;
+  total.linear_iterations += sum.linear_iterations;
+  total.nonlocal_iterations += sum.nonlocal_iterations;
+  total.tangent_iterations += sum.tangent_iterations;
+  total.tangent_failures += sum.tangent_failures;
+  total.neighbour_rebuilds += sum.neighbour_rebuilds;
+  total.relaxation_phases += sum.relaxation_phases;
+  total.relaxation_iterations += sum.relaxation_iterations;
+  total.seconds += sum.seconds;
+  total.seconds_linear += sum.seconds_linear;
+  total.seconds_nonlocal += sum.seconds_nonlocal;
+}
+
 EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& law,
                                      const EquilibriumOptions& options,
                                      const ProgressCallback& progress) {
@@ -96,24 +116,13 @@ EquilibriumSummary solve_equilibrium(EquilibriumState& state, const ContactLaw& 
   // from its last point.
   const auto continued = [&](const EquilibriumSummary& so_far) {
     if (!progress) return;
-    EquilibriumSummary sum = so_far;
-    sum.iterations += first.iterations;
-    sum.factorizations = first.factorizations;
-    sum.seconds += first.seconds;
+    EquilibriumSummary sum = first;
+    accumulate(sum, so_far);
     progress(sum);
   };
-  EquilibriumSummary summary = solve_by_fire_newton(state, law, options, continued);
+  EquilibriumSummary summary = first;
+  accumulate(summary, solve_by_fire_newton(state, law, options, continued));
   summary.initial_residual = first.initial_residual;
-  summary.iterations += first.iterations;
-  summary.rejected_steps += first.rejected_steps;
-  summary.linear_iterations += first.linear_iterations;
-  summary.nonlocal_iterations += first.nonlocal_iterations;
-  summary.neighbour_rebuilds += first.neighbour_rebuilds;
-  summary.force_evaluations += first.force_evaluations;
-  summary.factorizations += first.factorizations;
-  summary.seconds_nonlocal += first.seconds_nonlocal;
-  summary.seconds_linear += first.seconds_linear;
-  summary.seconds = seconds_since(start);
   return summary;
 }
 

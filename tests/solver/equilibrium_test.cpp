@@ -100,6 +100,43 @@ TEST(PreconditionedLbfgs, ColumnWithARattlerCarriesOneNewtonV5) {
   EXPECT_TRUE(state.positions.col(count) == x.col(count)) << state.positions.col(count);
 }
 
+// A solve that goes on from another (a later substep, a strategy handing over) reports the
+// later one's end and criterion with every count and time of both summed.
+TEST(EquilibriumSummary, AccumulateSumsEveryCountAndKeepsTheLaterEnd) {
+  EquilibriumSummary total;
+  total.iterations = 1;
+  total.rejected_steps = 2;
+  total.force_evaluations = 3;
+  total.factorizations = 4;
+  total.linear_iterations = 5;
+  total.nonlocal_iterations = 6;
+  total.tangent_iterations = 7;
+  total.tangent_failures = 8;
+  total.neighbour_rebuilds = 9;
+  total.relaxation_phases = 10;
+  total.relaxation_iterations = 11;
+  total.seconds = 12.0;
+  total.seconds_linear = 13.0;
+  total.seconds_nonlocal = 14.0;
+  total.termination = Termination::stalled;
+  EquilibriumSummary part = total;
+  part.termination = Termination::converged;
+  part.residual = 1e-10;
+  accumulate(total, part);
+  EXPECT_EQ(total.termination, Termination::converged);
+  EXPECT_EQ(total.residual, 1e-10);
+  for (int count :
+       {total.iterations / 1, total.rejected_steps / 2, total.force_evaluations / 3,
+        total.factorizations / 4, total.linear_iterations / 5, total.nonlocal_iterations / 6,
+        total.tangent_iterations / 7, total.tangent_failures / 8, total.neighbour_rebuilds / 9,
+        total.relaxation_phases / 10, total.relaxation_iterations / 11}) {
+    EXPECT_EQ(count, 2);
+  }
+  EXPECT_EQ(total.seconds, 24.0);
+  EXPECT_EQ(total.seconds_linear, 26.0);
+  EXPECT_EQ(total.seconds_nonlocal, 28.0);
+}
+
 // The mirror identity of V5: a pair at overlap g carries the force of a wall contact
 // at g/2 for equal spheres. Checked through the Hertz column numbers above, here
 // directly on the coefficients' consequence: the wall overlap is half the pair overlap.

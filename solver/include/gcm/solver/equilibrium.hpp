@@ -59,6 +59,11 @@ struct EquilibriumSummary {
   std::string brief_report() const;
 };
 
+/// `total` becomes `part` (its termination, criterion and residuals) with the counts and
+/// seconds of both summed: a solve that went on from where `total`'s ended (a later
+/// substep, or a strategy handing over).
+void accumulate(EquilibriumSummary& total, const EquilibriumSummary& part);
+
 /// The unknowns and their contact network: positions, punch positions, gNL per
 /// candidate contact, and the mechanics at the last evaluation.
 struct EquilibriumState {
