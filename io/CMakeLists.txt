@@ -14,11 +14,13 @@ gcm_add_module(io
     src/atomic_file.cpp
     src/checksum.cpp
     src/config_io.cpp
+    src/dump_read.cpp
     src/frame_io.cpp
     src/hdf5_handle.cpp
     src/json_reader.cpp
     src/packing_check.cpp
     src/packing_read.cpp
+    src/packing_rows.cpp
     src/packing_write.cpp
     src/provenance.cpp
     src/run_directory.cpp

@@ -1,8 +1,8 @@
 // Fuzzes the packing importers (io::read_packing_file: CSV and LAMMPS dumps, told apart
-// by content) and the geometric checks run on what they accept. Any outcome but a
-// packing or an InputError is a finding. An accepted packing must hold what
-// packing_io.hpp promises: consistent sizes, finite positions, radii > 0, material
-// indices in range, one line number per particle.
+// by content; dumps also at bed.dump_step 0) and the geometric checks run on what they
+// accept. Any outcome but a packing or an InputError is a finding. An accepted packing
+// must hold what packing_io.hpp promises: consistent sizes, finite positions, radii > 0,
+// material indices in range, one line number per particle.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -52,6 +52,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   check_invariants(file);
+  // The snapshot of TIMESTEP 0 (bed.dump_step), when there is one: the selection path.
+  try {
+    check_invariants(gcm::io::read_packing_file(path, kMaterials, {.dump_step = 0}));
+  } catch (const gcm::InputError&) {
+  }
   const gcm::Packing& packing = file.packing;
   // The checks gcm-simulate runs next, on a die that some inputs fit.
   try {

@@ -123,6 +123,49 @@ const MalformedPacking kMalformed[] = {
     {"dump_without_atoms", "bed.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n",
      "bed.dump:1: file ends inside this snapshot"},
     {"dump_truncated_header", "bed.dump", "ITEM: TIMESTEP\n", "bed.dump:1: file ends after"},
+    {"dump_missing_id", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS type x y z radius\n1 0 0 1e-3 1e-4\n",
+     "bed.dump:9: ITEM: ATOMS has no column 'id'"},
+    {"dump_missing_x", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id y z radius vx\n1 0 1e-3 1e-4 0\n",
+     "bed.dump:9: ITEM: ATOMS has no column 'x' nor 'xu', 'xs', 'xsu'"},
+    {"dump_missing_z", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id xs ys radius\n1 0.5 0.5 1e-4\n",
+     "bed.dump:9: ITEM: ATOMS has no column 'z' nor 'zu', 'zs', 'zsu'"},
+    {"dump_missing_radius_and_diameter", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id x y z mass\n1 0 0 1e-3 1\n",
+     "bed.dump:9: ITEM: ATOMS has no column 'radius' nor 'diameter'"},
+    {"dump_repeated_column", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id x y z radius x\n1 0 0 1e-3 1e-4 0\n",
+     "bed.dump:9: ITEM: ATOMS names column 'x' twice"},
+    {"dump_scaled_without_box", "bed.dump",
+     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id xs ys zs radius\n"
+     "1 0.5 0.5 0.5 1e-4\n",
+     "bed.dump:5: scaled coordinates need the ITEM: BOX BOUNDS of their snapshot"},
+    {"dump_triclinic_partly_scaled", "bed.dump",
+     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS xy xz yz ff ff ff\n"
+     "-1 1 0\n-1 1 0\n0 1 0\nITEM: ATOMS id xs y zs radius\n1 0.5 0.5 0.5 1e-4\n",
+     "bed.dump:9: in a triclinic box, scaled coordinates need all of xs, ys, zs"},
+    {"dump_box_bounds_missing_number", "bed.dump",
+     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
+     "-1 1\n-1\n0 1\nITEM: ATOMS id x y z radius\n1 0 0 0.5 0.1\n",
+     "bed.dump:7: ITEM: BOX BOUNDS: expected 2 numbers (ylo yhi), got 1"},
+    {"dump_box_bounds_text", "bed.dump",
+     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
+     "-1 1\n-1 1\n0 top\nITEM: ATOMS id x y z radius\n1 0 0 0.5 0.1\n",
+     "bed.dump:8: column 'z bounds': not a number 'top'"},
+    {"dump_units_not_si", "bed.dump",
+     "ITEM: UNITS\nlj\nITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n"
+     "ITEM: ATOMS id x y z radius\n1 0 0 0.5 0.1\n",
+     "bed.dump:2: ITEM: UNITS is 'lj', gcm reads dumps in units si"},
+    {"dump_zero_diameter", "bed.dump",
+     std::string(kDumpHead) + "ITEM: ATOMS id x y z diameter\n1 0 0 1e-3 0\n2 0 0 2e-3 1e-4\n",
+     "bed.dump:10: column 'diameter': radius must be > 0"},
+    {"dump_last_snapshot_empty", "bed.dump",
+     "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z radius\n"
+     "1 0 0 0.5 0.1\nITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n0\n"
+     "ITEM: ATOMS id x y z radius\n",
+     "bed.dump:9: no particles (NUMBER OF ATOMS is 0 at TIMESTEP 10)"},
 };
 
 INSTANTIATE_TEST_SUITE_P(PackingTable, PackingMalformed, ::testing::ValuesIn(kMalformed),
@@ -208,6 +251,176 @@ TEST(PackingDump, LammpsDumpIsRecognisedByContentAndSortedById) {
   EXPECT_EQ(packing.radii[2], 1.5e-4);
   EXPECT_EQ(packing.material, (std::vector<int>{0, 0, 1}));
   EXPECT_EQ(read.lines, (std::vector<int>{21, 22, 20}));
+}
+
+TEST(PackingDump, TypeIsOptionalAndDiameterIsHalved) {
+  const testing::ScratchDir dir;
+  const auto file = dir.write("bed.dump", std::string(kDumpHead) +
+                                              "ITEM: ATOMS x diameter z id y\n"
+                                              "1e-3 2.5e-4 1e-3 2 0\n"
+                                              "2e-3 2e-4 1e-3 1 0\n");
+  const Packing packing = read_packing(file, kTwoMaterials);
+  ASSERT_EQ(packing.size(), 2);
+  EXPECT_EQ(packing.material, (std::vector<int>{0, 0}));
+  EXPECT_EQ(packing.positions(0, 0), 2e-3);
+  EXPECT_EQ(packing.radii[0], 1e-4);
+  EXPECT_EQ(packing.radii[1], 1.25e-4);
+}
+
+TEST(PackingDump, ScaledCoordinatesUseTheirSnapshotsBox) {
+  const testing::ScratchDir dir;
+  // The first snapshot's box differs (a shrink-wrapped boundary moves): the last one's counts.
+  const auto file = dir.write("bed.dump",
+                              "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n"
+                              "ITEM: BOX BOUNDS mm mm mm\n-5 5\n-5 5\n-5 5\n"
+                              "ITEM: ATOMS id xs ys zs radius\n1 0.5 0.5 0.5 0.1\n"
+                              "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n1\n"
+                              "ITEM: UNITS\nsi\nITEM: TIME\n1e-5\n"
+                              "ITEM: BOX BOUNDS mm mm mm\n-2 2\n-1 3\n0 8\n"
+                              "ITEM: ATOMS id xs ysu zs radius\n1 0.25 0.5 0.75 0.1\n");
+  const Packing packing = read_packing(file, kTwoMaterials);
+  ASSERT_EQ(packing.size(), 1);
+  EXPECT_EQ(packing.positions(0, 0), -1.0);
+  EXPECT_EQ(packing.positions(1, 0), 1.0);
+  EXPECT_EQ(packing.positions(2, 0), 6.0);
+}
+
+TEST(PackingDump, ScaledCoordinatesInATriclinicBoxFollowLammps) {
+  // xy = 1, xz = -0.5, yz = 2 on the box [0, 4] x [0, 2] x [0, 1]: LAMMPS writes the
+  // bounding box xlo - 0.5, xhi + 1, ylo, yhi + 2 (Howto_triclinic), and the point at
+  // scaled (0.5, 0.5, 0.5) is origin + 0.5 a + 0.5 b + 0.5 c with a = (4, 0, 0),
+  // b = (1, 2, 0), c = (-0.5, 2, 1): (2.25, 2, 0.5).
+  const testing::ScratchDir dir;
+  const auto file = dir.write("bed.dump",
+                              "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\n"
+                              "ITEM: BOX BOUNDS xy xz yz ff ff ff\n-0.5 5 1\n0 4 -0.5\n0 1 2\n"
+                              "ITEM: ATOMS id xs ys zs radius\n1 0.5 0.5 0.5 0.1\n");
+  const Packing packing = read_packing(file, kTwoMaterials);
+  EXPECT_DOUBLE_EQ(packing.positions(0, 0), 2.25);
+  EXPECT_DOUBLE_EQ(packing.positions(1, 0), 2.0);
+  EXPECT_DOUBLE_EQ(packing.positions(2, 0), 0.5);
+}
+
+/// Three snapshots: 0 (empty), 10 and 20, for choosing by bed.dump_step.
+const char* const kThreeSnapshots =
+    "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n0 1\n"
+    "ITEM: ATOMS id x y z radius\n"
+    "ITEM: TIMESTEP\n10\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n0 1\n"
+    "ITEM: ATOMS id x y z radius\n1 0 0 0.9 0.1\n"
+    "ITEM: TIMESTEP\n20\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n0 1\n"
+    "ITEM: ATOMS id x y z radius\n1 0 0 0.1 0.1\n";
+
+TEST(PackingDump, DumpStepChoosesTheSnapshotByTimestep) {
+  const testing::ScratchDir dir;
+  const auto file = dir.write("bed.dump", kThreeSnapshots);
+  EXPECT_EQ(read_packing(file, kTwoMaterials).positions(2, 0), 0.1);
+  EXPECT_EQ(read_packing(file, kTwoMaterials, {.dump_step = 20}).positions(2, 0), 0.1);
+  const PackingFile at_10 = read_packing_file(file, kTwoMaterials, {.dump_step = 10});
+  EXPECT_EQ(at_10.packing.positions(2, 0), 0.9);
+  EXPECT_EQ(at_10.lines, (std::vector<int>{19}));
+}
+
+/// The one-line message of reading `contents` as bed.dump with `options`, relative.
+std::string read_error_with(const std::string& contents, const PackingReadOptions& options,
+                            const std::string& name = "bed.dump") {
+  const testing::ScratchDir dir;
+  try {
+    read_packing(dir.write(name, contents), kTwoMaterials, options);
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    return message.substr(message.rfind('/') + 1);
+  }
+  return "";
+}
+
+TEST(PackingDump, DumpStepMissingFromTheFileListsItsTimesteps) {
+  EXPECT_EQ(read_error_with(kThreeSnapshots, {.dump_step = 15}),
+            "bed.dump: no snapshot at TIMESTEP 15 (bed.dump_step); the file has TIMESTEP 0, 10, "
+            "20 (3 snapshot(s))");
+  EXPECT_EQ(read_error_with(kThreeSnapshots, {.dump_step = 0}),
+            "bed.dump:3: no particles (NUMBER OF ATOMS is 0 at TIMESTEP 0)");
+}
+
+TEST(PackingDump, ManyTimestepsAreShortenedInTheMessage) {
+  std::string contents;
+  for (int step = 0; step < 12; ++step) {
+    contents += "ITEM: TIMESTEP\n" + std::to_string(step * 100) +
+                "\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z radius\n1 0 0 0.5 0.1\n";
+  }
+  EXPECT_EQ(read_error_with(contents, {.dump_step = 7}),
+            "bed.dump: no snapshot at TIMESTEP 7 (bed.dump_step); the file has TIMESTEP 0, 100, "
+            "200, 300, ..., 800, 900, 1000, 1100 (12 snapshot(s))");
+}
+
+TEST(PackingDump, DumpStepOfARepeatedTimestepIsRefused) {
+  const std::string snapshot =
+      "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: ATOMS id x y z radius\n1 0 0 0.5 0.1\n";
+  EXPECT_EQ(read_error_with(snapshot + snapshot, {.dump_step = 5}),
+            "bed.dump:7: TIMESTEP 5 repeated (first on line 1): bed.dump_step cannot choose "
+            "between the two snapshots");
+  EXPECT_EQ(read_error_with(snapshot + snapshot, {}), "") << "the last one, by default";
+}
+
+TEST(PackingCsv, DumpStepIsRefused) {
+  EXPECT_EQ(read_error_with("x,y,z,r\n0,0,1,0.1\n", {.dump_step = 3}, "bed.csv"),
+            "bed.csv: bed.dump_step = 3 is set, but this is a CSV packing (snapshots are in "
+            "LAMMPS dumps); remove bed.dump_step");
+}
+
+// ---- dumps written by LIGGGHTS 3.8 (tests/io/fixtures/liggghts/in.bed) ------------------
+
+/// 300 spheres settled in a cylinder of radius 1.25 mm: type 1 of radius 0.125 mm, type 2
+/// of radius 0.1 mm.
+PackingFile read_liggghts(const std::string& name, const PackingReadOptions& options = {}) {
+  return read_packing_file(
+      std::filesystem::path(GCM_SOURCE_DIR) / "tests/io/fixtures/liggghts" / name, kTwoMaterials,
+      options);
+}
+
+constexpr double kLiggghtsDieRadius = 1.25e-3;  // m
+
+TEST(PackingLiggghts, PlainDumpWithoutTypeIsOneMaterialSortedById) {
+  const PackingFile plain = read_liggghts("plain.dump");
+  ASSERT_EQ(plain.packing.size(), 300);
+  EXPECT_EQ(plain.packing.material, std::vector<int>(300, 0));
+  EXPECT_EQ(plain.packing.validate(), "");
+  check_packing_in_die(plain.packing, kLiggghtsDieRadius, kDefaultOverlapToleranceRadii,
+                       "plain.dump", plain.lines);
+}
+
+TEST(PackingLiggghts, EveryVariantGivesTheSameBed) {
+  const Packing plain = read_liggghts("plain.dump").packing;
+  const Packing extra = read_liggghts("extra_columns.dump").packing;
+  const Packing unwrapped = read_liggghts("unwrapped.dump").packing;
+  const Packing scaled = read_liggghts("scaled.dump").packing;
+  const Packing last = read_liggghts("multi.dump").packing;
+  for (const Packing* other : {&extra, &unwrapped, &scaled, &last}) {
+    ASSERT_EQ(other->size(), plain.size());
+    EXPECT_EQ(other->radii, plain.radii);
+  }
+  // Written with the same %g: bit for bit, but for scaled coordinates (6 digits of a box
+  // 2.6 mm wide: within 1.5e-9 m, plus the rounding of the positions themselves).
+  EXPECT_EQ(extra.positions, plain.positions);
+  EXPECT_EQ(unwrapped.positions, plain.positions);
+  EXPECT_EQ(last.positions, plain.positions);
+  EXPECT_LT((scaled.positions - plain.positions).cwiseAbs().maxCoeff(), 1e-8);
+  // Types: 1 for the larger spheres, 2 for the smaller, in both typed variants.
+  EXPECT_EQ(scaled.material, extra.material);
+  for (int k = 0; k < extra.size(); ++k) {
+    EXPECT_EQ(extra.material[static_cast<std::size_t>(k)], extra.radii[k] > 1.1e-4 ? 0 : 1) << k;
+  }
+  check_packing_in_die(scaled, kLiggghtsDieRadius, kDefaultOverlapToleranceRadii, "scaled.dump");
+}
+
+TEST(PackingLiggghts, MultiSnapshotDumpGivesTheChosenStep) {
+  const PackingFile falling = read_liggghts("multi.dump", {.dump_step = 20000});
+  const Packing settled = read_liggghts("multi.dump", {.dump_step = 100000}).packing;
+  ASSERT_EQ(falling.packing.size(), 300);
+  EXPECT_EQ(settled.positions, read_liggghts("plain.dump").packing.positions);
+  // Still falling at step 20,000: the bed's top is higher than when it has settled.
+  EXPECT_GT(falling.packing.positions.row(2).maxCoeff(), settled.positions.row(2).maxCoeff());
+  EXPECT_GT(falling.lines.front(), 10);
+  EXPECT_LT(falling.lines.front(), 320);
 }
 
 TEST(PackingRead, MissingFileIsAnInputError) {

@@ -11,19 +11,31 @@
 //     x,y,z,r,material
 //     0.001,0.002,0.000125,0.000125,0
 //
-//   LAMMPS / LIGGGHTS text dump (units si): the first non-blank line is "ITEM: TIMESTEP".
-//   Columns are taken by name from "ITEM: ATOMS id type x y z radius ..." (x may be
-//   xu, and so on; extra columns are ignored); `type` is 1-based and maps to
-//   materials[type - 1]; particles are sorted by id. A file with several snapshots
-//   yields the last one (the settled bed of a deposition run).
+//   LAMMPS / LIGGGHTS text dump (`dump custom`, units si): the first non-blank line is
+//   "ITEM: TIMESTEP". Columns are taken by name from "ITEM: ATOMS ...", in any order:
+//     id                 required; particles are sorted by id (the file's order is free)
+//     x y z              positions, m; per axis the first present of x, xu (unwrapped),
+//                        xs, xsu (scaled: lo + xs (hi - lo) from that snapshot's
+//                        ITEM: BOX BOUNDS, tilt factors included for triclinic boxes)
+//     radius             m, or diameter (halved)
+//     type               optional, 1-based: materials[type - 1]; material 0 when absent
+//   Other columns (vx, fx, omegax, mass, c_..., f_..., v_...) are ignored. Sections
+//   TIMESTEP, NUMBER OF ATOMS, BOX BOUNDS, ATOMS, and UNITS (must be si) and TIME as
+//   written by dump_modify. A file may hold several snapshots: the last is read, or the
+//   one whose TIMESTEP is PackingReadOptions::dump_step (bed.dump_step). Every snapshot
+//   is checked, not only the one read.
 //
 // Every error is an InputError naming the file and line, e.g.
 //   bed.csv:17: column 'r': not a number 'abc'
 // for: an unreadable or empty file, NUL bytes, a missing or unknown column, a wrong
 // field count, text in a number, non-finite values, a radius <= 0, a material index or
 // atom type out of range, a duplicate atom id, a NUMBER OF ATOMS that disagrees with
-// the atom lines, a file without particles.
+// the atom lines, a file without particles, scaled coordinates without box bounds, a
+// dump_step that no snapshot has (the message lists the file's timesteps) or that
+// several have, a dump_step given for a CSV file.
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -43,13 +55,22 @@ struct PackingFile {
   std::vector<int> lines{};  ///< lines[k]: line of particle k in the file
 };
 
+/// How to read a packing file.
+struct PackingReadOptions {
+  /// LAMMPS dumps: the TIMESTEP of the snapshot to read (>= 0); empty: the last one.
+  /// Must be empty for CSV files.
+  std::optional<std::uint64_t> dump_step{};
+};
+
 /// Reads a CSV or LAMMPS dump (see above); packing.materials = materials (at least
 /// one). O(N log N) for dumps (sorting by id), O(N) for CSV. Throws InputError.
 PackingFile read_packing_file(const std::filesystem::path& file,
-                              const std::vector<Material>& materials);
+                              const std::vector<Material>& materials,
+                              const PackingReadOptions& options = {});
 
 /// read_packing_file without the line numbers.
-Packing read_packing(const std::filesystem::path& file, const std::vector<Material>& materials);
+Packing read_packing(const std::filesystem::path& file, const std::vector<Material>& materials,
+                     const PackingReadOptions& options = {});
 
 /// Rejects a packing that does not fit its die: a particle escaping the die wall
 /// (r_i + R_i > die_radius + tolerance x R_i, r_i its distance from the axis), or two
