@@ -38,7 +38,8 @@ Bed make_bed(const SimulationConfig& config) {
   Bed bed;
   const double die_radius = 0.5 * config.die.diameter;
   if (config.bed.method == BedMethod::file) {
-    const io::PackingFile file = io::read_packing_file(config.bed.path, materials_of(config));
+    const io::PackingFile file = io::read_packing_file(config.bed.path, materials_of(config),
+                                                       {.dump_step = config.bed.dump_step});
     bed.packing = file.packing;
     const std::string source = config.bed.path.string();
     io::check_packing_in_die(bed.packing, die_radius, io::kDefaultOverlapToleranceRadii, source,

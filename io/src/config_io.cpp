@@ -51,12 +51,12 @@ void read_bed(const ObjectReader& top, const fs::path& base_dir, BedConfig& bed)
   const Json* value = top.find("bed");
   if (value == nullptr) return;
   const ObjectReader reader(*value, top.path_of("bed"),
-                            {"method", "seed", "path", "z_lower", "z_upper"});
+                            {"method", "seed", "path", "z_lower", "z_upper", "dump_step"});
   std::string method = to_string(bed.method);
   reader.read("method", method);
   bed.method = parse_enum(reader, "method", method, bed_method_from_string);
   if (bed.method == BedMethod::ballistic) {
-    for (const char* key : {"path", "z_lower", "z_upper"}) {
+    for (const char* key : {"path", "z_lower", "z_upper", "dump_step"}) {
       if (reader.find(key) != nullptr) reader.path_of(key).fail("only with bed.method 'file'");
     }
     reader.read("seed", bed.seed);
@@ -80,6 +80,9 @@ void read_bed(const ObjectReader& top, const fs::path& base_dir, BedConfig& bed)
     reader.path_of("z_upper").fail(
         fmt::format("must be > bed.z_lower = {} m, got {}", *bed.z_lower, *bed.z_upper));
   }
+  // to_uint64 refuses negative and fractional steps, naming bed.dump_step.
+  std::uint64_t step = 0;
+  if (reader.read("dump_step", step)) bed.dump_step = step;
 }
 
 // The keys each radius distribution takes besides "distribution" (lognormal: median or mu).
@@ -452,6 +455,7 @@ OrderedJson config_to_json_value(const SimulationConfig& config) {
     bed["path"] = config.bed.path.string();
     if (config.bed.z_lower) bed["z_lower"] = *config.bed.z_lower;
     if (config.bed.z_upper) bed["z_upper"] = *config.bed.z_upper;
+    if (config.bed.dump_step) bed["dump_step"] = *config.bed.dump_step;
   }
 
   const NonlocalOptions& nonlocal = config.law.nonlocal;

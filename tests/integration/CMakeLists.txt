@@ -9,3 +9,10 @@ add_dependencies(gcm_integration_tests gcm-simulate)
 gcm_add_test(gcm_bed_file_tests SOURCES bed_file_test.cpp LIBS gcm::io)
 target_compile_definitions(gcm_bed_file_tests PRIVATE GCM_SIMULATE="$<TARGET_FILE:gcm-simulate>")
 add_dependencies(gcm_bed_file_tests gcm-simulate)
+
+# Dumps written by LIGGGHTS (tests/io/fixtures/liggghts) imported by gcm-simulate and
+# compacted a few steps.
+gcm_add_test(gcm_liggghts_bed_tests SOURCES liggghts_bed_test.cpp LIBS gcm::io)
+target_compile_definitions(gcm_liggghts_bed_tests PRIVATE
+                           GCM_SIMULATE="$<TARGET_FILE:gcm-simulate>")
+add_dependencies(gcm_liggghts_bed_tests gcm-simulate)

@@ -216,6 +216,16 @@ const MalformedConfig kMalformed[] = {
      config(kFileParticles, kDie,
             R"("bed": {"method": "file", "path": "b.csv", "z_lower": 0.01, "z_upper": 0.005})"),
      "bed.z_upper: must be > bed.z_lower = 0.01 m, got 0.005"},
+    {"dump_step_negative",
+     config(kFileParticles, kDie,
+            R"("bed": {"method": "file", "path": "b.dump", "dump_step": -1})"),
+     "bed.dump_step: must be a non-negative integer, got -1"},
+    {"dump_step_fractional",
+     config(kFileParticles, kDie,
+            R"("bed": {"method": "file", "path": "b.dump", "dump_step": 1.5})"),
+     "bed.dump_step: must be a non-negative integer, got 1.5"},
+    {"dump_step_with_ballistic_bed", config(kParticles, kDie, R"("bed": {"dump_step": 1000})"),
+     "bed.dump_step: only with bed.method 'file'"},
     {"densities_without_list_schedule",
      config(kParticles, kDie, R"("compaction": {"densities": [0.6, 0.7]})"),
      "compaction.densities: only with compaction.schedule 'list'"},
@@ -497,6 +507,7 @@ void expect_same_config(const SimulationConfig& a, const SimulationConfig& b) {
   EXPECT_EQ(a.bed.path, b.bed.path);
   EXPECT_EQ(a.bed.z_lower, b.bed.z_lower);
   EXPECT_EQ(a.bed.z_upper, b.bed.z_upper);
+  EXPECT_EQ(a.bed.dump_step, b.bed.dump_step);
   EXPECT_EQ(a.law.type, b.law.type);
   const NonlocalOptions& na = a.law.nonlocal;
   const NonlocalOptions& nb = b.law.nonlocal;
@@ -582,6 +593,22 @@ TEST(ConfigRoundTrip, FileBedWithPunchesSurvives) {
   expect_same_config(original, again);
   EXPECT_EQ(again.bed.path, std::filesystem::path("/base/beds/b.csv"));
   EXPECT_FALSE(again.bed.z_lower.has_value());
+}
+
+TEST(ConfigRoundTrip, DumpStepSurvivesAndIsAbsentByDefault) {
+  const auto resolved = [](const std::string& bed) {
+    return config_to_json(parse_config(config(kFileParticles, kDie, bed), "/base", "c.json"));
+  };
+  const std::string with_step =
+      resolved(R"("bed": {"method": "file", "path": "b.dump", "dump_step": 9223372036854775807})");
+  EXPECT_NE(with_step.find("\"dump_step\": 9223372036854775807"), std::string::npos) << with_step;
+  const SimulationConfig again = parse_config(with_step, "/elsewhere", "resolved.json");
+  ASSERT_TRUE(again.bed.dump_step.has_value());
+  EXPECT_EQ(*again.bed.dump_step, 9223372036854775807u);
+  EXPECT_EQ(config_to_json(again), with_step);
+  // Absent means "the last snapshot": nothing is written, so the default stays a default.
+  EXPECT_EQ(resolved(R"("bed": {"method": "file", "path": "b.dump"})").find("dump_step"),
+            std::string::npos);
 }
 
 TEST(ConfigRoundTrip, ResolvedConfigListsEveryDefault) {

@@ -101,6 +101,8 @@ struct BedConfig {
   std::filesystem::path path;     ///< file: CSV or LAMMPS dump; relative to the config
   std::optional<double> z_lower;  ///< file: lower punch, m; default lowest sphere surface
   std::optional<double> z_upper;  ///< file: upper punch, m; default highest sphere surface
+  /// file, LAMMPS dumps: the TIMESTEP of the snapshot to import (>= 0); default the last
+  std::optional<std::uint64_t> dump_step;
 };
 
 enum class LawType { hertz, nonlocal };

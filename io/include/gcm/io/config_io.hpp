@@ -30,7 +30,9 @@
 //   die         required. diameter (m).
 //   bed         method "ballistic" (default) with seed (unsigned integer), or "file"
 //               with path (required; relative to the config's directory) and optional
-//               z_lower, z_upper (m). Keys of the other method are refused.
+//               z_lower, z_upper (m) and dump_step (the TIMESTEP of the snapshot of a
+//               LAMMPS dump, an integer >= 0; default the last). Keys of the other method
+//               are refused.
 //   law         type "hertz" (default) or "nonlocal", and the NonlocalOptions fields
 //               directly in the law object (accepted for both types, used by nonlocal).
 //   compaction  steps, final_relative_density, schedule ("displacement", "density",
