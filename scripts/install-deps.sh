@@ -10,7 +10,7 @@ packages=(
   clang libclang-rt-14-dev
   libssl-dev
   gnuplot-nox
-  python3
+  python3 python3-numpy python3-h5py python3-pandas python3-pytest python3-matplotlib  # python/ and its tests
 )
 missing=()
 for package in "${packages[@]}"; do
