@@ -14,6 +14,7 @@ gcm_add_module(io
     src/atomic_file.cpp
     src/checksum.cpp
     src/config_io.cpp
+    src/data_read.cpp
     src/dump_read.cpp
     src/frame_io.cpp
     src/hdf5_handle.cpp

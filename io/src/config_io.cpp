@@ -66,7 +66,7 @@ void read_bed(const ObjectReader& top, const fs::path& base_dir, BedConfig& bed)
     reader.path_of("seed").fail("only with bed.method 'ballistic'");
   std::string path;
   reader.read_required("path", path, "required with bed.method 'file'");
-  if (path.empty()) reader.path_of("path").fail("must name a CSV or LAMMPS dump file");
+  if (path.empty()) reader.path_of("path").fail("must name a CSV, LAMMPS dump or LAMMPS data file");
   std::error_code error;
   const fs::path base = fs::absolute(base_dir, error);
   if (error)

@@ -205,18 +205,6 @@ bool is_wanted(const Snapshot& snapshot, std::optional<std::uint64_t> dump_step)
   return snapshot.timestep >= 0 && static_cast<std::uint64_t>(snapshot.timestep) == *dump_step;
 }
 
-void sort_by_id(std::vector<PackingRow>& rows, const std::string& source) {
-  std::sort(rows.begin(), rows.end(),
-            [](const PackingRow& a, const PackingRow& b) { return a.id < b.id; });
-  for (std::size_t p = 1; p < rows.size(); ++p) {
-    if (rows[p].id == rows[p - 1].id) {
-      const auto [first, second] = std::minmax(rows[p - 1].line, rows[p].line);
-      throw InputError(location(source, second) + ": atom id " + std::to_string(rows[p].id) +
-                       " repeated (first on line " + std::to_string(first) + ")");
-    }
-  }
-}
-
 }  // namespace
 
 PackingFile read_dump(const std::vector<TextLine>& all_lines, const std::string& source,

@@ -1,5 +1,5 @@
-// Packing import: CSV, and the dispatch between CSV and LAMMPS dumps (formats in
-// packing_io.hpp).
+// Packing import: CSV, and the dispatch between CSV, LAMMPS dumps and LAMMPS data files
+// (formats in packing_io.hpp).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "atomic_file.hpp"
+#include "data_read.hpp"
 #include "dump_read.hpp"
 #include "gcm/core/error.hpp"
 #include "gcm/io/packing_io.hpp"
@@ -114,12 +115,14 @@ PackingFile read_packing_file(const std::filesystem::path& file,
   if (trim(first->text).starts_with("ITEM:")) {
     return detail::read_dump(lines, source, materials, options.dump_step);
   }
+  const bool data_file = detail::is_lammps_data(lines);
   if (options.dump_step) {
     throw InputError(fmt::format(
-        "{}: bed.dump_step = {} is set, but this is a CSV packing (snapshots are in LAMMPS "
-        "dumps); remove bed.dump_step",
-        source, *options.dump_step));
+        "{}: bed.dump_step = {} is set, but this is a {} (snapshots are in LAMMPS dumps); "
+        "remove bed.dump_step",
+        source, *options.dump_step, data_file ? "LAMMPS data file" : "CSV packing"));
   }
+  if (data_file) return detail::read_lammps_data(lines, source, materials);
   return read_csv(lines, static_cast<std::size_t>(first - lines.begin()), source, materials);
 }
 

@@ -2,13 +2,28 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "gcm/core/error.hpp"
+#include "text_fields.hpp"
 
 namespace gcm::io::detail {
 
 void check_radius(double r, const std::string& where, std::string_view column) {
   if (r <= 0.0) {
     throw InputError(fmt::format("{}: column '{}': radius must be > 0, got {}", where, column, r));
+  }
+}
+
+void sort_by_id(std::vector<PackingRow>& rows, const std::string& source) {
+  std::sort(rows.begin(), rows.end(),
+            [](const PackingRow& a, const PackingRow& b) { return a.id < b.id; });
+  for (std::size_t p = 1; p < rows.size(); ++p) {
+    if (rows[p].id == rows[p - 1].id) {
+      const auto [first, second] = std::minmax(rows[p - 1].line, rows[p].line);
+      throw InputError(location(source, second) + ": atom id " + std::to_string(rows[p].id) +
+                       " repeated (first on line " + std::to_string(first) + ")");
+    }
   }
 }
 

@@ -400,6 +400,12 @@ const std::vector<BadInput>& cases() {
        .config = file_bed(R"({"bed": {"path": "bed.dump", "dump_step": -5}})"),
        .files = {{"bed.dump", dump("3", "id type x y z radius", kAtoms)}},
        .expect = {"config.json", "bed.dump_step", "must be a non-negative integer"}},
+      {.name = "DataFileOfAnotherAtomStyle",
+       .config = file_bed(R"({"bed": {"path": "bed.data"}})"),
+       .files = {{"bed.data",
+                  "LAMMPS data file\n\n1 atoms\n1 atom types\n\nAtoms # atomic\n\n"
+                  "1 1 0 0 1e-4\n"}},
+       .expect = {"bed.data:6", "atom_style 'atomic'", "gcm reads atom_style sphere"}},
       {.name = "DumpTextInNumber",
        .config = file_bed(R"({"bed": {"path": "bed.dump"}})"),
        .files = {{"bed.dump", dump("1", "id type x y z radius", "1 1 0 zero 1e-4 1e-4\n")}},

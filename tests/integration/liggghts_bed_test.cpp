@@ -1,7 +1,8 @@
 // Beds written by LIGGGHTS 3.8 (tests/io/fixtures/liggghts: in.bed settles 300 spheres of
-// two types in a cylinder of diameter 2.5 mm) imported by the real gcm-simulate and
-// compacted a few load steps: each dump variant a LIGGGHTS user writes must give a run
-// that completes, with every load step converged and the punch carrying load at the end.
+// two types in a cylinder of diameter 2.5 mm; dumps and a data file) imported by the real
+// gcm-simulate and compacted a few load steps: each file variant a LIGGGHTS user writes
+// must give a run that completes, with every load step converged and the punch carrying
+// load at the end.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -77,6 +78,7 @@ const LiggghtsBed kBeds[] = {
     {"Scaled", "scaled.dump", "", 2},
     {"Unwrapped", "unwrapped.dump", "", 2},
     {"LastSnapshotChosen", "multi.dump", R"(, "dump_step": 100000)", 1},
+    {"DataFile", "bed.data", "", 2},
 };
 
 INSTANTIATE_TEST_SUITE_P(LiggghtsBeds, LiggghtsRun, ::testing::ValuesIn(kBeds),

@@ -423,6 +423,76 @@ TEST(PackingLiggghts, MultiSnapshotDumpGivesTheChosenStep) {
   EXPECT_LT(falling.lines.front(), 320);
 }
 
+TEST(PackingLiggghts, DataFileGivesTheSameBedAsTheDump) {
+  const PackingFile data = read_liggghts("bed.data");
+  const Packing extra = read_liggghts("extra_columns.dump").packing;
+  ASSERT_EQ(data.packing.size(), 300);
+  // write_data prints 17 digits, the dump %g six: half a unit of the sixth digit apart,
+  // at most 5e-9 m for coordinates below 1e-2 m (plus the doubles' own rounding).
+  EXPECT_LE((data.packing.positions - extra.positions).cwiseAbs().maxCoeff(), 5e-9 + 1e-15);
+  EXPECT_EQ(data.packing.radii, extra.radii);
+  EXPECT_EQ(data.packing.material, extra.material);
+  EXPECT_EQ(data.lines.front() > 10, true) << "an atom line, after the header";
+  check_packing_in_die(data.packing, kLiggghtsDieRadius, kDefaultOverlapToleranceRadii, "bed.data",
+                       data.lines);
+}
+
+// ---- LAMMPS data files -----------------------------------------------------------------
+
+const char* const kDataHead =
+    "LAMMPS data file, a title\n\n2 atoms\n2 atom types\n\n"
+    "-1 1 xlo xhi\n-1 1 ylo yhi\n0 1 zlo zhi\n\n";
+
+TEST(PackingData, SphereStyleWithCommentsAndOtherSections) {
+  const testing::ScratchDir dir;
+  const auto file = dir.write("bed.txt", std::string(kDataHead) +
+                                             "Masses\n\n1 1.0\n2 1.0\n\n"
+                                             "Atoms # sphere\n\n"
+                                             "7 2 2e-4 1500 1e-3 0 1e-4   # a comment\n"
+                                             "3 1 2.5e-4 1500 0 0 1.25e-4\n\n"
+                                             "Velocities\n\n7 0 0 0 0 0 0\n3 0 0 0 0 0 0\n");
+  const PackingFile read = read_packing_file(file, kTwoMaterials);
+  ASSERT_EQ(read.packing.size(), 2);
+  EXPECT_EQ(read.packing.radii[0], 1.25e-4);
+  EXPECT_EQ(read.packing.radii[1], 1e-4);
+  EXPECT_EQ(read.packing.positions(0, 1), 1e-3);
+  EXPECT_EQ(read.packing.material, (std::vector<int>{0, 1}));
+  EXPECT_EQ(read.lines, (std::vector<int>{18, 17}));
+}
+
+TEST(PackingData, MalformedDataFilesNameTheLine) {
+  const std::string head = kDataHead;
+  const std::pair<std::string, std::string> cases[] = {
+      {head + "Atoms # atomic\n\n1 1 0 0 0\n2 1 0 0 1\n",
+       "bed.data:10: Atoms section of atom_style 'atomic'; gcm reads atom_style sphere"},
+      {head + "Atoms\n\n1 1 2e-4 1500 0 0 0.5\n",
+       "bed.data:10: found 1 atom lines, but the "
+       "header says 2 atoms (line 3)"},
+      {head + "Atoms\n\n1 1 2e-4 1500 0 0 0.5\n2 1 2e-4 1500 0 0 0.6\n3 1 2e-4 1500 0 0 0.7\n",
+       "bed.data:14: more atom lines than the header's 2 atoms (line 3)"},
+      {head + "Atoms\n\n1 1 2e-4 1500 0 0 0.5 0 0 0\n2 1 2e-4 1500 0 0 0.6 0 1 0\n",
+       "bed.data:13: image flags must be 0"},
+      {head + "Atoms\n\n1 1 2e-4 1500 0 0 0.5\n2 1 2e-4 1500 0 0\n",
+       "bed.data:13: expected 7 fields (atom_style sphere: id type diameter density x y z), got 6"},
+      {head + "Atoms\n\n1 3 2e-4 1500 0 0 0.5\n2 1 2e-4 1500 0 0 0.6\n",
+       "bed.data:12: column 'type': atom type 3 out of range"},
+      {head + "Atoms\n\n1 1 0 1500 0 0 0.5\n2 1 2e-4 1500 0 0 0.6\n",
+       "bed.data:12: column 'diameter': radius must be > 0"},
+      {head + "Atoms\n\n4 1 2e-4 1500 0 0 0.5\n4 1 2e-4 1500 0 0 0.6\n",
+       "bed.data:13: atom id 4 repeated (first on line 12)"},
+      {"title\n\n2 atom types\n\nAtoms\n\n1 1 2e-4 1500 0 0 0.5\n",
+       "bed.data: LAMMPS data file without an 'N atoms' line in its header"},
+  };
+  for (const auto& [contents, message] : cases) {
+    EXPECT_EQ(read_error_with(contents, {}, "bed.data").rfind(message, 0), 0u)
+        << read_error_with(contents, {}, "bed.data") << "\nexpected to start with: " << message;
+  }
+  EXPECT_EQ(read_error_with(head + "Atoms\n\n1 1 2e-4 1500 0 0 0.5\n2 1 2e-4 1500 0 0 0.6\n",
+                            {.dump_step = 1}, "bed.data"),
+            "bed.data: bed.dump_step = 1 is set, but this is a LAMMPS data file (snapshots are "
+            "in LAMMPS dumps); remove bed.dump_step");
+}
+
 TEST(PackingRead, MissingFileIsAnInputError) {
   const testing::ScratchDir dir;
   EXPECT_THROW(read_packing(dir / "absent.csv", kTwoMaterials), InputError);

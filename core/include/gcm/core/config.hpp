@@ -98,7 +98,7 @@ BedMethod bed_method_from_string(const std::string& name);
 struct BedConfig {
   BedMethod method = BedMethod::ballistic;
   std::uint64_t seed = 1;         ///< ballistic deposition
-  std::filesystem::path path;     ///< file: CSV or LAMMPS dump; relative to the config
+  std::filesystem::path path;     ///< file: CSV, LAMMPS dump or data file; relative to the config
   std::optional<double> z_lower;  ///< file: lower punch, m; default lowest sphere surface
   std::optional<double> z_upper;  ///< file: upper punch, m; default highest sphere surface
   /// file, LAMMPS dumps: the TIMESTEP of the snapshot to import (>= 0); default the last

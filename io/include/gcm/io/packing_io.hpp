@@ -1,7 +1,7 @@
 #pragma once
 // Importing and exporting sphere packings (DESIGN.md section 3, "Packing import").
 //
-// Two text formats, recognised by content (not by file name):
+// Three text formats, recognised by content (not by file name):
 //
 //   CSV: a header naming the columns, in any order: x, y, z, r (required, m) and
 //   material (optional, 0-based index into the config's particles.materials; 0 when
@@ -25,6 +25,13 @@
 //   one whose TIMESTEP is PackingReadOptions::dump_step (bed.dump_step). Every snapshot
 //   is checked, not only the one read.
 //
+//   LAMMPS data file (read_data / write_data, atom_style sphere, LIGGGHTS' granular):
+//   line 1 is a title; the header must give "N atoms"; the section "Atoms" (or
+//   "Atoms # sphere") holds "id type diameter density x y z" and optionally the image
+//   flags "ix iy iz", which must be 0. type maps to materials[type - 1]; particles are
+//   sorted by id; other sections (Velocities, Masses, ...) are skipped. Recognised by a
+//   line "Atoms" after the title.
+//
 // Every error is an InputError naming the file and line, e.g.
 //   bed.csv:17: column 'r': not a number 'abc'
 // for: an unreadable or empty file, NUL bytes, a missing or unknown column, a wrong
@@ -32,7 +39,8 @@
 // atom type out of range, a duplicate atom id, a NUMBER OF ATOMS that disagrees with
 // the atom lines, a file without particles, scaled coordinates without box bounds, a
 // dump_step that no snapshot has (the message lists the file's timesteps) or that
-// several have, a dump_step given for a CSV file.
+// several have, a dump_step given for a CSV or data file; in data files, an atom style
+// other than sphere, an atom count that disagrees with the header, non-zero image flags.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -58,12 +66,13 @@ struct PackingFile {
 /// How to read a packing file.
 struct PackingReadOptions {
   /// LAMMPS dumps: the TIMESTEP of the snapshot to read (>= 0); empty: the last one.
-  /// Must be empty for CSV files.
+  /// Must be empty for CSV and data files.
   std::optional<std::uint64_t> dump_step{};
 };
 
-/// Reads a CSV or LAMMPS dump (see above); packing.materials = materials (at least
-/// one). O(N log N) for dumps (sorting by id), O(N) for CSV. Throws InputError.
+/// Reads a CSV, LAMMPS dump or LAMMPS data file (see above); packing.materials =
+/// materials (at least one). O(N log N) for LAMMPS files (sorting by id), O(N) for CSV.
+/// Throws InputError.
 PackingFile read_packing_file(const std::filesystem::path& file,
                               const std::vector<Material>& materials,
                               const PackingReadOptions& options = {});
