@@ -12,7 +12,8 @@
 //     0.001,0.002,0.000125,0.000125,0
 //
 //   LAMMPS / LIGGGHTS text dump (`dump custom`, units si): the first non-blank line is
-//   "ITEM: TIMESTEP". Columns are taken by name from "ITEM: ATOMS ...", in any order:
+//   an "ITEM:" (TIMESTEP, or UNITS / TIME of dump_modify). Columns are taken by name
+//   from "ITEM: ATOMS ...", in any order:
 //     id                 required; particles are sorted by id (the file's order is free)
 //     x y z              positions, m; per axis the first present of x, xu (unwrapped),
 //                        xs, xsu (scaled: lo + xs (hi - lo) from that snapshot's
