@@ -29,7 +29,7 @@
 #                   results do not depend on either
 #   --no-simulate   reuse the complete runs already in WORK (ctest: simulated by the
 #                   gcm_reference.simulate.* tests)
-#   --rel R --abs A tolerance of the check (default rel 1e-6, abs 1e-12: see README)
+#   --rel R --abs A tolerance of the check (default rel 1e-6, abs 1e-12: see docs/design.md §6)
 #
 # Exit status: 0 done / the same within the tolerance, 1 a run failed or the report differs,
 # 2 bad usage.
@@ -70,7 +70,7 @@ done
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "reference: --jobs: expected a whole number >= 1" >&2; exit 2; }
 simulate_threads=${threads:-1}
 analyze_threads=${threads:-2}
-# OpenMP threads spin while they wait, which wastes shared cores (README "Performance notes").
+# OpenMP threads spin while they wait, which wastes shared cores (docs/design.md §4).
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 # Absolute paths: gcm-analyze runs inside WORK.
 build=$(realpath -m "${build:-$root/build/release}")

@@ -27,8 +27,8 @@
 # --skip-jamming runs data/configs/paper-NAME-skip.json instead:
 # the same runs with the jamming window (rho 0.6225-0.6415, steps 41-46) crossed in one
 # step (compaction.skip), which took 81,604 relaxation iterations (14 minutes on one
-# core) where steps 41-42 of the uniform schedule take 1.6 million (README, "Reproducing
-# the paper"; the window was measured on the Hertz nu = 0.35 run).
+# core) where steps 41-42 of the uniform schedule take 1.6 million (bench/RESULTS.md, "From
+# the README (moved)"; the window was measured on the Hertz nu = 0.35 run).
 #
 # Resumable: the runs are RUNS/hertz-nu035, RUNS/hertz-nu045, RUNS/nonlocal-nu035 and
 # RUNS/nonlocal-nu045, simulated one after the other; when a run directory exists,
@@ -95,7 +95,7 @@ threads=${threads:-$(nproc)}
   echo "reproduce-paper: --spheres: expected a whole number from 100 to 1000000" >&2
   exit 2
 }
-# OpenMP threads spin while they wait, which wastes shared cores (README "Performance notes").
+# OpenMP threads spin while they wait, which wastes shared cores (docs/design.md §4).
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 build=$(realpath -m "${build:-$root/build/release}")
 runs=$(realpath -m "$runs")
