@@ -149,9 +149,9 @@ rule(P + "(" + SEP + r")sections(" + SEP + r")(\d)(-| and )(\d)",
      lambda m, t: joined(PHYSICS, m.group(1), m.group(2), PHYSICS_SECTIONS.get(m.group(3), m.group(3)))
      + m.group(4) + "§" + PHYSICS_SECTIONS.get(m.group(5), m.group(5)))
 # PHYSICS.md section N / PHYSICS.md §N.
-rule(P + "(" + SEP + r")section(" + SEP + r")(\d)(?![\d.])",
+rule(P + "(" + SEP + r")section(" + SEP + r")(\d)(?!\d|\.\d)",
      lambda m, t: joined(PHYSICS, m.group(1), m.group(2), physics_section(m.group(3), t, m.start())))
-rule(P + r" ?§ ?(\d)(?![\d.])", lambda m, t: f"{PHYSICS} §{PHYSICS_SECTIONS.get(m.group(1), m.group(1))}")
+rule(P + r" ?§ ?(\d)(?!\d|\.\d)", lambda m, t: f"{PHYSICS} §{PHYSICS_SECTIONS.get(m.group(1), m.group(1))}")
 
 # DESIGN.md.
 rule(D + r"(?=: determinism)", fixed(f"{DESIGN} §5"))
@@ -160,10 +160,10 @@ rule(r"(?<=the form of )" + D + r"(?=\))", fixed(f"{DESIGN} §3.1"))
 rule(D + "(" + SEP + r")sections(" + SEP + r")(\d)(-| and )(\d)",
      lambda m, t: joined(DESIGN, m.group(1), m.group(2), DESIGN_SECTIONS.get(m.group(3), m.group(3)))
      + m.group(4) + "§" + DESIGN_SECTIONS.get(m.group(5), m.group(5)))
-rule(D + "(" + SEP + r")section(" + SEP + r")(\d)(?![\d.])",
+rule(D + "(" + SEP + r")section(" + SEP + r")(\d)(?!\d|\.\d)",
      lambda m, t: joined(DESIGN, m.group(1), m.group(2),
                          design_section(m.group(3), t, m.start(), m.end())))
-rule(D + r" ?§ ?(\d)(?![\d.])",
+rule(D + r" ?§ ?(\d)(?!\d|\.\d)",
      lambda m, t: f"{DESIGN} §{design_section(m.group(1), t, m.start(), m.end())}")
 
 # Anything else: the document without a section.
