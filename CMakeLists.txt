@@ -29,7 +29,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CHOLMOD REQUIRED)
 
-# Modules, in dependency order (DESIGN.md section 2).
+# Modules, in dependency order (docs/design.md §2).
 add_subdirectory(core)
 add_subdirectory(fitting)
 add_subdirectory(solver)

@@ -1,5 +1,5 @@
 # analysis: coordination, neighbours, pressures, force and contact-radius networks, bond
-# order, the paper's fitted laws and the report (DESIGN.md section 2). Depends on core and
+# order, the paper's fitted laws and the report (docs/design.md §2). Depends on core and
 # fitting only; nlohmann-json, fmt, GSL (spherical harmonics) and nanoflann (k nearest
 # neighbours) stay behind the .cpp files.
 gcm_add_module(analysis

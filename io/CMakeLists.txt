@@ -1,4 +1,4 @@
-# io: config, packing import, frames (HDF5), run directory (DESIGN.md sections 2 and 3).
+# io: config, packing import, frames (HDF5), run directory (docs/design.md §2 and §3).
 # nlohmann-json, HDF5 and OpenSSL stay behind the .cpp files: they are PRIVATE here.
 
 # SHA-256 for frame checksums (libssl-dev). Found here rather than at the top level so

@@ -1094,7 +1094,7 @@ def why_section(report, tables):
     out += ["The report's own numbers show two properties of gcm's packings that bear on "
             "the disagreements above: where the bed jams, and how far it orders. Neither is "
             "a property of the contact law (the Hertz and nonlocal laws are checked against "
-            "PHYSICS.md's analytic cases in CI), and neither explains every disagreement.", "",
+            "docs/physics.md §7's analytic cases in CI), and neither explains every disagreement.", "",
             "### A. Where the bed jams", ""]
     rows, offsets, onset_z = [], [], []
     for run in hertz:

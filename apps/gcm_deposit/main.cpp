@@ -30,7 +30,7 @@ constexpr std::string_view kUsage =
                    [--material-fractions F0,F1,...] --out FILE.csv
        gcm-deposit --config FILE.json --out FILE.csv
 
-Deposits N spheres ballistically, with restructuring (PHYSICS.md section 5), in a
+Deposits N spheres ballistically, with restructuring (docs/physics.md §5), in a
 cylindrical die of diameter D (m) on a lower punch at z = 0, and writes them as a
 CSV packing (x,y,z,r,material; SI units) for gcm-simulate's "bed": {"method": "file"}.
 Prints the deposition summary (time, overall and bulk packing fraction) to stderr.

@@ -278,7 +278,7 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
         progress.message(reason);
         return 1;
       }
-      // PHYSICS.md ("which pairs"): a pair that becomes active at the cut-off must be
+      // docs/physics.md §3.4 ("which pairs"): a pair that becomes active at the cut-off must be
       // reported; its force depends on the neighbour skin.
       if (report.reach.beyond_reach > 0) {
         progress.message(fmt::format(

@@ -372,7 +372,7 @@ void check_ballistic_bed(const ObjectReader& top, const SimulationConfig& config
   }
 }
 
-// Monodisperse as a plain number (the form of DESIGN.md), anything else as an object.
+// Monodisperse as a plain number (the form of docs/design.md §3.1), anything else as an object.
 OrderedJson radius_to_json(const RadiusDistribution& radius) {
   if (radius.type == RadiusDistributionType::monodisperse) return OrderedJson(radius.radius);
   OrderedJson out;

@@ -24,7 +24,7 @@ using detail::UnknownKeys;
 constexpr const char* kFormat = "gcm-run";
 constexpr std::size_t kChecksumLength = 64;  // SHA-256 in hex
 
-/// The units of every number in run.json and the frame files (DESIGN.md section 1).
+/// The units of every number in run.json and the frame files (docs/design.md §1).
 OrderedJson units_json() {
   OrderedJson units;
   units["length"] = "m";

@@ -1,4 +1,4 @@
-// Ballistic deposition with restructuring (PHYSICS.md section 5); see deposition.hpp.
+// Ballistic deposition with restructuring (docs/physics.md §5); see deposition.hpp.
 //
 // Geometry. A sphere of radius R has its centre x in the feasible set
 //   |x - c_k| >= d_k = R + R_k   (every deposited sphere k),

@@ -1,7 +1,7 @@
 #pragma once
 // Sums whose round-off does not depend on the thread count: fixed chunks are summed
 // in parallel, then the chunk sums in order. Results are bit-identical for 1 or N
-// threads (DESIGN.md: determinism).
+// threads (docs/design.md §5: determinism).
 #include <Eigen/Core>
 #include <algorithm>
 #include <stdexcept>

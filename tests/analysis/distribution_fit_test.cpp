@@ -152,7 +152,7 @@ TEST(DistributionFit, ReducedFormsDeriveTheirOtherParameters) {
   EXPECT_DOUBLE_EQ(w.gamma, 1.0);
   // PW with gamma = 1 has a finite density at f = 0: exp(-lambda^alpha (alpha-1)^alpha).
   EXPECT_DOUBLE_EQ(log_density(DistributionForm::pw_force, 0.0, pw), -std::pow(2.0 * 0.5, 1.5));
-  // PP alpha = 2, gamma = 0.8 does not have mean 1 once normalised. PHYSICS.md quotes
+  // PP alpha = 2, gamma = 0.8 does not have mean 1 once normalised. docs/physics.md §6.4 quotes
   // 1.0424; an independent quadrature (x = t^5 to remove the singularity, 2e6 midpoints)
   // gives 1.0437208, which this reproduces.
   const fitting::Density d = density(DistributionForm::pp_force);

@@ -1,5 +1,5 @@
-// The paper's laws fitted to synthetic series generated from its own tables (PHYSICS.md
-// section 7, nu = 0.35) with the noise of a finite bed: the estimates come back within
+// The paper's laws fitted to synthetic series generated from its own tables (docs/physics.md
+// §8, nu = 0.35) with the noise of a finite bed: the estimates come back within
 // three standard errors (a 99.7 % test per parameter), and without noise to round-off.
 #include "gcm/analysis/laws.hpp"
 
@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kStandardErrors = 3.0;
 
-// PHYSICS.md section 7, Hertz nu = 0.35 and the nonlocal punch pressure.
+// docs/physics.md §8, Hertz nu = 0.35 and the nonlocal punch pressure.
 constexpr double kRhoC = 0.5878, kZc = 5.372, kZ0 = 6.552, kTheta = 0.5009;
 constexpr double kNc = 8.144, kN0 = 0.2547, kEpsilon = 1.723;
 constexpr double kKh = 1301e6, kBetaH = 1.491, kKnl = 3466e6, kBetaNl = 2.254;

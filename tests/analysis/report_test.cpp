@@ -1,4 +1,4 @@
-// report.json layout (DESIGN.md section 3), the tables and the plot scripts, on a
+// report.json layout (docs/design.md §3.6), the tables and the plot scripts, on a
 // synthetic run.
 #include "gcm/analysis/report.hpp"
 

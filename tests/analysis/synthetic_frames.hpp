@@ -28,7 +28,7 @@
 
 namespace gcm::analysis::testing {
 
-/// The laws the synthetic frames follow (PHYSICS.md section 7, nu 0.35 Hertz by default).
+/// The laws the synthetic frames follow (docs/physics.md §8, nu 0.35 Hertz by default).
 struct SyntheticLaws {
   double rho_c = 0.5878;
   double z_c = 5.372;

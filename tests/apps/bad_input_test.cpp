@@ -5,7 +5,7 @@
 // for a refused run, and an existing run directory (or file) at --out must be left
 // byte for byte as it was.
 //
-// Exit status (gcm-simulate --help, DESIGN.md section 4): 2 for bad input, which
+// Exit status (gcm-simulate --help, docs/design.md §4): 2 for bad input, which
 // includes a missing or unreadable input file the user named (--config, bed.path), an
 // --out that names an existing file, and a run directory that cannot be used as asked
 // (already holds a run, different config on --resume, malformed run.json); 1 for the

@@ -1,5 +1,5 @@
 // Links gcm::solver from an installed gcm and checks one number: the Hertz coefficient
-// of two equal spheres of PHYSICS.md V1 (1329.5347 N/mm^1.5).
+// of two equal spheres of docs/physics.md §7 V1 (1329.5347 N/mm^1.5).
 #include <cmath>
 #include <cstdio>
 

@@ -7,7 +7,7 @@
 namespace gcm {
 namespace {
 
-// PHYSICS.md section 1: 40,000 spheres of R = 0.125 mm in a 10 mm die have a solid
+// docs/physics.md §1: 40,000 spheres of R = 0.125 mm in a 10 mm die have a solid
 // volume of 327.2492 mm^3; H(rho = 1) = 4.16667 mm and H(0.58) = 7.18391 mm.
 TEST(RelativeDensity, ReferenceStudyHeights) {
   Packing packing;

@@ -69,11 +69,11 @@ TEST(Normalisation, MatchesTheGammaFunction) {
   EXPECT_NEAR(z.value, 2.0, 1e-10);
 }
 
-// PHYSICS.md section 4: the particle-particle reduction f0 = sqrt(alpha - 1),
+// docs/physics.md §6.4: the particle-particle reduction f0 = sqrt(alpha - 1),
 // lambda = sqrt(alpha) - 1/2 with alpha = 2, gamma = 0.8 does not have mean 1. The density
 // has a kink at f0, given as a breakpoint. Reference 1.0437208: an independent midpoint
 // rule (10^5 cells) after the substitution f = u^(1/gamma), which removes the singularity.
-// PHYSICS.md quotes 1.0424, which is the mean of the density truncated at f = 3.5 (a plot
+// docs/physics.md §6.4 quotes 1.0424, which is the mean of the density truncated at f = 3.5 (a plot
 // range), 1.0423781 by the same independent quadrature; both are checked.
 TEST(Normalisation, PaperParticleParticleMean) {
   auto pp = [](double extra_power, double upper) {
@@ -102,7 +102,7 @@ TEST(Normalisation, PaperParticleParticleMean) {
   const Normalisation t1 = normalisation(pp(1.0, 3.5), theta);
   ASSERT_TRUE(t0.ok && t1.ok);
   EXPECT_NEAR(t1.value / t0.value, 1.0423781, 1e-7);
-  EXPECT_NEAR(t1.value / t0.value, 1.0424, 5e-5);  // PHYSICS.md's 4 decimals
+  EXPECT_NEAR(t1.value / t0.value, 1.0424, 5e-5);  // docs/physics.md §6.4's 4 decimals
 }
 
 TEST(Likelihood, RecoversGammaLikeParametersOn20000Samples) {

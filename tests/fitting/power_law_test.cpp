@@ -1,6 +1,6 @@
 // The paper's power laws: analytic gradients against finite differences, the
 // automatic guess, recovery of the paper's own fitted values from its tabulated
-// curves (PHYSICS.md V10), and the coverage of the 95 % intervals.
+// curves (docs/physics.md §7 V10), and the coverage of the 95 % intervals.
 #include "gcm/fitting/power_law.hpp"
 
 #include <gtest/gtest.h>
@@ -60,7 +60,7 @@ TEST(PowerLaw, LogLogRegressionIsExactOnAPowerLaw) {
 }
 
 // The paper's Hertz curves, nu = 0.35, evaluated at six densities and printed to the
-// digits of PHYSICS.md V10: Z = 5.372 + 6.552 (rho - 0.5878)^0.5009 and punch pressure
+// digits of docs/physics.md §7 V10: Z = 5.372 + 6.552 (rho - 0.5878)^0.5009 and punch pressure
 // 1301 (rho - 0.5878)^1.491 MPa. Fitting them must give back the paper's parameters to
 // the accuracy the 3-4 printed digits allow.
 const std::vector<double> kRho = {0.60, 0.65, 0.70, 0.80, 0.90, 1.00};

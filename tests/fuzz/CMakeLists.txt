@@ -1,4 +1,4 @@
-# libFuzzer targets for the readers of untrusted files (DESIGN.md section 3): the config
+# libFuzzer targets for the readers of untrusted files (docs/design.md §3): the config
 # parser, the packing importers and the frame reader. Built with clang only
 # (GCM_BUILD_FUZZERS=ON, added from tests/CMakeLists.txt); run by scripts/fuzz.sh.
 #

@@ -1,7 +1,7 @@
 // Runs gcm-simulate to deposit 5,000 equal spheres (a ballistic bed), reads frame 0 (the
 // bed before the first load step) back from its file with gcm::io, and checks the bed with
 // this file's own geometry, none of the solver's: no sphere overlaps another, the die wall
-// or a punch, and every sphere is stable under gravity along -z (PHYSICS.md section 5):
+// or a punch, and every sphere is stable under gravity along -z (docs/physics.md §5):
 // it rests on the lower punch, or the vertical through its centre passes inside the
 // triangle of three of its supports (touching spheres, or its contact point on the die
 // wall), projected on the horizontal plane, and they push it upwards. Any touching sphere
@@ -44,7 +44,7 @@ constexpr double kRadius = 1.25e-4;      // m, the paper's R
 constexpr double kDieDiameter = 2.5e-3;  // m: 20 R, bed height about 6 diameters as in the paper
 constexpr int kCount = 5000;
 
-// Contacts are exact to round-off in a deposited bed (PHYSICS.md section 5). Touching,
+// Contacts are exact to round-off in a deposited bed (docs/physics.md §5). Touching,
 // overlapping and "inside the triangle" are all decided to 1e-9 R: far above the round-off
 // of the construction (coordinates up to ~120 R carry ~1e-14 R per operation, the nest
 // and groove solutions a few hundred operations), far below any mechanical quantity
@@ -334,7 +334,7 @@ TEST(BedCheck, ContactsAboveTheCentreHoldOnlyWhileTheSupportsBelowCarry) {
 }
 
 // Two touching spheres on the punch against the die wall, the third on both and on the
-// wall (PHYSICS.md: the wall is a support surface like a sphere): stable with the wall,
+// wall (docs/physics.md §5: the wall is a support surface like a sphere): stable with the wall,
 // unstable when the die is wider (the same position, two supports only).
 TEST(BedCheck, TheDieWallIsASupport) {
   const double die_radius = 10.0 * kRadius;

@@ -1,6 +1,6 @@
 // Runs gcm-simulate on data/example/bed.csv (400 spheres) for both laws and checks
 // every frame independently of the solver's code: contacts and forces recomputed by
-// brute force from positions and radii with the formulas of PHYSICS.md, the nonlocal
+// brute force from positions and radii with the formulas of docs/physics.md §2-§3, the nonlocal
 // term recomputed from the frame's own forces, net forces and punch forces.
 #include <gtest/gtest.h>
 

@@ -361,7 +361,7 @@ INSTANTIATE_TEST_SUITE_P(ConfigTable, ConfigMalformed, ::testing::ValuesIn(kMalf
 // ---- valid configs -------------------------------------------------------------------
 
 TEST(ConfigRead, DesignExampleGivesItsValues) {
-  // The example of DESIGN.md section 3, verbatim.
+  // The example of docs/design.md §3.1, verbatim.
   const SimulationConfig c = parse_config(R"({
       "particles":  {"count": 40000, "radius": 1.25e-4,
                      "materials": [{"young_modulus": 7.0e9, "poisson_ratio": 0.35}]},
@@ -610,7 +610,7 @@ TEST(ConfigRadius, PlainNumberAndMonodisperseObjectAreTheSame) {
   EXPECT_EQ(object.type, RadiusDistributionType::monodisperse);
   EXPECT_EQ(plain.radius, 1.25e-4);
   EXPECT_EQ(object.radius, 1.25e-4);
-  // Written back as the plain number of DESIGN.md's example.
+  // Written back as the plain number of docs/design.md §3.1's example.
   const std::string json = config_to_json(
       parse_config(config(radius_particles(R"({"distribution": "monodisperse", "radius": 2e-4})")),
                    "/base", "config.json"));

@@ -1,4 +1,4 @@
-// Contact laws: PHYSICS.md V4 (one sphere between the punches), V6 (a sphere in a
+// Contact laws: docs/physics.md §7 V4 (one sphere between the punches), V6 (a sphere in a
 // cube of rigid planes), and contract tests over every registered law: stiffness by
 // central finite differences (V8), action = reaction, zero force without overlap.
 #include "gcm/solver/contact_law.hpp"
@@ -209,7 +209,7 @@ EquilibriumState overlapping_bed(const ContactLaw& law, double nu) {
   return EquilibriumState(packing, die, law, options);
 }
 
-// The solution against PHYSICS.md's definition evaluated term by term with the angles
+// The solution against docs/physics.md §3.1's definition evaluated term by term with the angles
 // from arccos: gNL_c = sum over both particle ends p of c and every other contact k of p
 // of C_p(theta_ck) P_k. The law's own product (pairs of contacts per particle) and its
 // row form A (build_compliance) must both give it. The fixed point stops at a change of

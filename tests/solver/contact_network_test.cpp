@@ -1,6 +1,6 @@
 // The kinematics of the candidate contacts against their definition, bit for bit:
 // ContactNetwork::update takes pair contacts two at a time (SSE2), and that path must
-// give exactly what the scalar formula gives (DESIGN.md: determinism). And the largest
+// give exactly what the scalar formula gives (docs/design.md §5: determinism). And the largest
 // net force, a reduction over squared norms, against the largest norm.
 #include "gcm/solver/contact_network.hpp"
 

@@ -1,4 +1,4 @@
-// Ballistic deposition (PHYSICS.md section 5): hand-made geometries with analytic
+// Ballistic deposition (docs/physics.md §5): hand-made geometries with analytic
 // answers, then whole beds checked for overlaps, stability, density and determinism.
 #include "gcm/solver/deposition.hpp"
 
@@ -510,7 +510,7 @@ TEST(Deposition, EverySphereIsStable) {
 
 // Bulk fraction (Visscher-Bolsterli: about 0.58) in the region 4R from the wall, the
 // punch and the free surface (measure_bulk), checked against a Monte-Carlo estimate in the
-// same region; lower within a diameter of the wall and of the punch (PHYSICS.md section 5).
+// same region; lower within a diameter of the wall and of the punch (docs/physics.md §5).
 void expect_reference_densities(const Bed& bed, double die_radius) {
   ASSERT_TRUE(bed.summary.ok()) << bed.summary.brief_report();
   const BulkMeasure bulk = measure_bulk(bed.positions, bed.radii, die_radius);

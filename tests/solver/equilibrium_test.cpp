@@ -1,4 +1,4 @@
-// Static equilibrium: the column of PHYSICS.md V5, and compaction of a loose bed
+// Static equilibrium: the column of docs/physics.md §7 V5, and compaction of a loose bed
 // through jamming with both laws (residual, equal punch forces, determinism).
 #include "gcm/solver/equilibrium.hpp"
 
@@ -22,7 +22,7 @@ using test::kRadius;
 
 struct ColumnCase {
   const char* law;
-  double approach_mm;  // per sphere at P = 1 N, PHYSICS.md V5
+  double approach_mm;  // per sphere at P = 1 N, docs/physics.md §7 V5
   double wall_overlap_mm;
   double pair_overlap_mm;
 };
@@ -71,7 +71,7 @@ INSTANTIATE_TEST_SUITE_P(
 // of the preconditioner couples to nothing, stays exactly where it was.
 TEST(PreconditionedLbfgs, ColumnWithARattlerCarriesOneNewtonV5) {
   const int count = 4;
-  const double approach = 8.270534e-6;  // Hertz, PHYSICS.md V5
+  const double approach = 8.270534e-6;  // Hertz, docs/physics.md §7 V5
   const double height = 2 * kRadius * count - count * approach;
   Eigen::Matrix3Xd x = Eigen::Matrix3Xd::Zero(3, count + 1);
   // Evenly spaced centres are the equilibrium: the solve starts with them moved along the

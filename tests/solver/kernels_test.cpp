@@ -1,4 +1,4 @@
-// PHYSICS.md V1-V3: Hertz coefficients, two spheres, the nonlocal compliance.
+// docs/physics.md §7 V1-V3: Hertz coefficients, two spheres, the nonlocal compliance.
 #include <gtest/gtest.h>
 
 #include <cmath>

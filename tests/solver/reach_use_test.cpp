@@ -1,4 +1,4 @@
-// The report PHYSICS.md asks for ("which pairs": a pair that becomes active at the
+// The report docs/physics.md §3.4 asks for ("which pairs": a pair that becomes active at the
 // cut-off must be reported): active contacts whose gap lies beyond the law's reach.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Binomial model of the local coordination number (paper eq. 2, PHYSICS.md section 4):
+// Binomial model of the local coordination number (paper eq. 2, docs/physics.md §6.1):
 //
 //   p = 1 - Var(Z) / Z-bar,   N-bar = Z-bar / p,   Z ~ B(ceil(N-bar), p).
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Bulk selection (PHYSICS.md section 4, Reading "Gap"): a particle is in the bulk when its
+// Bulk selection (docs/physics.md §6.1, Reading "Gap"): a particle is in the bulk when its
 // centre lies at least Gap from every boundary of the die,
 //
 //   d_i = min(D/2 - r_i, z_i - z_lower, z_upper - z_i) >= Gap,   r_i = sqrt(x_i^2 + y_i^2),

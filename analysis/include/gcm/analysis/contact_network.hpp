@@ -1,6 +1,6 @@
 #pragma once
-// The particle-particle (PP) and particle-wall (PW) contact networks (PHYSICS.md section
-// 4, Reading): PP holds the mechanical pair contacts whose two particles are both in the
+// The particle-particle (PP) and particle-wall (PW) contact networks (docs/physics.md
+// §6.4, Reading): PP holds the mechanical pair contacts whose two particles are both in the
 // bulk, PW every mechanical wall contact (punches and die wall). "Mechanical" is the
 // coordination number's e_c > eps_tol, so the networks count the same non-zero forces the
 // coordination number does. Each network is non-dimensionalised by its own mean:

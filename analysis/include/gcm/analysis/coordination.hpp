@@ -1,5 +1,5 @@
 #pragma once
-// Mechanical coordination number (PHYSICS.md section 4).
+// Mechanical coordination number (docs/physics.md §6.1).
 //
 // A contact is mechanical when its normalised deformation
 //

@@ -1,6 +1,6 @@
 #pragma once
-// Fits of the contact-force and contact-radius distributions (paper eqs. 5-8, PHYSICS.md
-// section 4):
+// Fits of the contact-force and contact-radius distributions (paper eqs. 5-8, docs/physics.md
+// §6.4):
 //
 //   forces  P(f) ~ f^(gamma-1) exp(-lambda^alpha |f - f0|^alpha),           f = f / f_av
 //   radii   P(a) ~ a^(3 gamma-1) exp(-lambda^alpha |a^3 - a0^3|^alpha),     a = a / a_av

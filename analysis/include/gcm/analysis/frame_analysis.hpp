@@ -1,5 +1,5 @@
 #pragma once
-// Every statistic of one frame (PHYSICS.md section 4): a pure function of the frame and
+// Every statistic of one frame (docs/physics.md §6): a pure function of the frame and
 // the options. The frame's materials are not needed (they enter only the run-level laws).
 //
 //   FrameAnalysis a = analyze_frame(frame, options);

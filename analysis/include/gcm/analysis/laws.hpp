@@ -1,5 +1,5 @@
 #pragma once
-// The paper's fitted laws over a series of frames (PHYSICS.md section 4), by unweighted
+// The paper's fitted laws over a series of frames (docs/physics.md §6.3), by unweighted
 // least squares (gcm::fitting) with Student-t 95 % intervals, as in the paper's tables:
 //
 //   coordination   Z - Z_c = Z_0 (rho - rho_c)^theta             free rho_c, Z_c, Z_0, theta

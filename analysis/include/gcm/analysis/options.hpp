@@ -1,5 +1,5 @@
 #pragma once
-// Options of gcm-analyze: the thresholds that define the statistics (PHYSICS.md section 4)
+// Options of gcm-analyze: the thresholds that define the statistics (docs/physics.md §6)
 // and the knobs that keep the fits affordable. The in-class defaults are the documented
 // defaults of the command line.
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Punch and die-wall pressures (PHYSICS.md section 4), evaluated in the deformed
+// Punch and die-wall pressures (docs/physics.md §6.2), evaluated in the deformed
 // configuration (the current punch separation H):
 //
 //   upper / lower punch  sum of P over the contacts with that punch / (pi D^2 / 4)

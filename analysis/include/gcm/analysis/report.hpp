@@ -1,5 +1,5 @@
 #pragma once
-// The report of gcm-analyze (DESIGN.md section 3): report.json, tables.md and tables.tex.
+// The report of gcm-analyze (docs/design.md §3.6): report.json, tables.md and tables.tex.
 //
 // report.json (SI units; NaN and infinities are written as null):
 //   { "format": "gcm-report", "format_version": 1, "generator": "...",

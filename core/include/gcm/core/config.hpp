@@ -1,5 +1,5 @@
 #pragma once
-// The simulation config (DESIGN.md section 3), every field with its default.
+// The simulation config (docs/design.md §3.1), every field with its default.
 // io reads it strictly from JSON and writes it back resolved; the apps hand its
 // sections to the solver.
 #include <cstdint>

@@ -10,7 +10,7 @@ namespace gcm {
 /// One equilibrium state of a compaction: what a frame file holds.
 struct Frame {
   int step = 0;                   ///< load step; 0 is the initial bed
-  double relative_density = 0.0;  ///< PHYSICS.md section 1
+  double relative_density = 0.0;  ///< docs/physics.md §1
   Die die;                        ///< die radius and punch positions, m
   std::string law;                ///< contact law name ("hertz", "nonlocal")
   double residual = 0.0;          ///< max net force on a particle / mean contact force

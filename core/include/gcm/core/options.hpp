@@ -9,7 +9,7 @@
 
 namespace gcm {
 
-/// The nonlocal fixed point gNL = A P(g + gNL) at given positions (PHYSICS.md section 3).
+/// The nonlocal fixed point gNL = A P(g + gNL) at given positions (docs/physics.md §3.5).
 struct NonlocalOptions {
   /// Converged when max |gNL_new - gNL| <= tolerance x max(g + gNL) over active contacts. (0, 1e-3]
   double tolerance = 1e-12;
@@ -20,7 +20,7 @@ struct NonlocalOptions {
   /// Relaxation of the plain iteration, gNL <- (1-w) gNL + w T(gNL). (0, 1]
   double relaxation = 1.0;
   /// Near-neighbour gap h / R: pairs with a gap below h R are candidates, since gNL may
-  /// close the gap (PHYSICS.md section 3, "which pairs"). [0, 1]
+  /// close the gap (docs/physics.md §3.4, "which pairs"). [0, 1]
   double near_gap = 0.2;
   /// Smallest sin(theta/2) used in the compliance; smaller values are clamped and
   /// counted (theta -> 0 needs interpenetration far beyond the paper's range). (0, 0.5]

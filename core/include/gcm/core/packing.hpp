@@ -24,7 +24,7 @@ struct Packing {
   std::string validate() const;
 };
 
-/// rho = solid volume / (punch area x punch separation), PHYSICS.md section 1
+/// rho = solid volume / (punch area x punch separation), docs/physics.md §1
 /// (undeformed volumes, so rho = 1 is not zero porosity).
 double relative_density(const Packing& packing, const Die& die);
 

@@ -1,7 +1,7 @@
 #pragma once
 // The result every fit in gcm::fitting returns: least squares, likelihood and
-// profile fits alike. It mirrors the FIT object of report.json (DESIGN.md
-// section 3), so the analysis can write it without reshaping: status string,
+// profile fits alike. It mirrors the FIT object of report.json (docs/design.md
+// §3.6), so the analysis can write it without reshaping: status string,
 // parameters with value, stderr, ci95 and ci95_percent, dof, r2, reduced_chi2
 // and aic.
 //

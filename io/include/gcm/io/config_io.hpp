@@ -1,5 +1,5 @@
 #pragma once
-// Reading and writing the simulation config (DESIGN.md section 3).
+// Reading and writing the simulation config (docs/design.md §3.1).
 //
 // The reader is strict: unknown keys, wrong types, missing required keys, values out
 // of range and inconsistent combinations are InputErrors whose one-line message names

@@ -1,5 +1,5 @@
 #pragma once
-// Frame files (DESIGN.md section 3): one HDF5 file per load step.
+// Frame files (docs/design.md §3.4): one HDF5 file per load step.
 //
 // Layout (format "gcm-frame", format_version 1; SI units):
 //   root attributes  format (string "gcm-frame"), format_version (int32 = 1), step (int32),

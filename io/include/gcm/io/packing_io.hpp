@@ -1,5 +1,5 @@
 #pragma once
-// Importing and exporting sphere packings (DESIGN.md section 3, "Packing import").
+// Importing and exporting sphere packings (docs/design.md §3.2, "Packing import").
 //
 // Two text formats, recognised by content (not by file name):
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Where a run's numbers came from: the build and the start of the run, recorded in
-// run.json (DESIGN.md section 3).
+// run.json (docs/design.md §3.3).
 #include <chrono>
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// A run directory opened for writing by gcm-simulate (DESIGN.md section 3):
+// A run directory opened for writing by gcm-simulate (docs/design.md §3.3):
 //
 //   DIR/run.json                  manifest (run_manifest.hpp), rewritten atomically
 //   DIR/frames/frame-NNNNNN.h5    one frame per recorded step (frame_io.hpp)

@@ -1,5 +1,5 @@
 #pragma once
-// run.json, the manifest of a run directory (DESIGN.md section 3):
+// run.json, the manifest of a run directory (docs/design.md §3.3):
 //
 //   { "format": "gcm-run", "format_version": 1,
 //     "status": "running" | "complete" | "failed", "message": "...",

@@ -13,7 +13,7 @@
 
 namespace gcm::solver {
 
-/// How near the nonlocal law's cut-off came to mattering (PHYSICS.md, "which pairs"):
+/// How near the nonlocal law's cut-off came to mattering (docs/physics.md §3.4, "which pairs"):
 /// the active contacts (g + gNL > 0) whose gap g < 0 was closed by gNL alone.
 struct ReachUse {
   /// Active contacts with g < -reach: candidates only through the neighbour skin, so their
@@ -36,7 +36,7 @@ struct StepReport {
   double die_wall_force = 0.0;     ///< N
   ReachUse reach{};                ///< of the converged state
   /// Entries of the nonlocal compliance whose sin(theta/2) was clamped in the converged
-  /// state (law.min_half_angle_sine; PHYSICS.md: clamp and count); 0 for a local law.
+  /// state (law.min_half_angle_sine; docs/physics.md §3.2: clamp and count); 0 for a local law.
   int clamped_angles = 0;
   /// The previous frame met only the absolute force floor (below jamming): the solve
   /// started as EquilibriumState::unloaded.

@@ -1,5 +1,5 @@
 #pragma once
-// Contact laws behind one interface and one registration table (DESIGN.md section 2).
+// Contact laws behind one interface and one registration table (docs/design.md §2).
 // Every law gives the force P = n_H (g + gNL)_+^(3/2); a law decides the nonlocal
 // term gNL, which is many-body, so the interface works on the whole network.
 #include <memory>
@@ -24,7 +24,7 @@ struct NonlocalSummary {
 
 /// The linear map gNL = A P of a nonlocal law at fixed positions, over the candidate
 /// contacts of a network: row c lists (contact[e], value[e]) for e in
-/// offset[c] .. offset[c + 1], A(c, k) in m/N. A is symmetric (PHYSICS.md section 3).
+/// offset[c] .. offset[c + 1], A(c, k) in m/N. A is symmetric (docs/physics.md §3).
 /// Empty (offset empty) for a local law.
 struct Compliance {
   std::vector<int> offset;

@@ -1,5 +1,5 @@
 #pragma once
-// Ballistic deposition with restructuring of the initial bed (PHYSICS.md section 5):
+// Ballistic deposition with restructuring of the initial bed (docs/physics.md §5):
 // the Visscher-Bolsterli / Jullien-Meakin sequential model in the cylindrical die.
 //
 // Each sphere is dropped at a uniformly random (x, y) with r <= D/2 - R, above the
@@ -136,7 +136,7 @@ struct DepositionSummary {
 };
 
 /// Deposits radii.size() spheres one after the other, in that order, into the die
-/// of radius options.die_radius with the lower punch at z = 0 (PHYSICS.md section 5).
+/// of radius options.die_radius with the lower punch at z = 0 (docs/physics.md §5).
 /// radii: m, each finite and > 0 (monodisperse or drawn by the caller). positions is
 /// resized to 3 x summary.particles: the centres, m, of the deposited spheres (all of
 /// them when ok()). Invalid input is reported as status invalid_input, not thrown.
@@ -162,7 +162,7 @@ struct BulkMeasure {
 
 /// The solid fraction of the bulk of a bed on the lower punch z = 0 in a die of radius
 /// die_radius (m): the coaxial cylinder gap_radii (> 0) mean radii away from the die
-/// wall, the punch and the free surface (PHYSICS.md section 4's Gap = 4R, with the
+/// wall, the punch and the free surface (docs/physics.md §6.1's Gap = 4R, with the
 /// mean radius as in the analysis). The free surface of a ballistic bed is rough over
 /// a few diameters, so its highest sphere says little about where the dense bed ends:
 /// its height is the median, over the square columns of side 2 x mean radius inside

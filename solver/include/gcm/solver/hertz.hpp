@@ -1,5 +1,5 @@
 #pragma once
-// Contact kernels: pure functions of material and geometry (PHYSICS.md sections 2-3).
+// Contact kernels: pure functions of material and geometry (docs/physics.md §2-§3).
 // SI units throughout: Pa, m, N.
 #include <cmath>
 #include <numbers>

@@ -17,7 +17,7 @@ namespace gcm::solver {
 ///   pair:        B = P' n n^T - (P/r)(I - n n^T)      (H_ii = H_jj = B, H_ij = -B)
 ///   punch:       B = P' e_z e_z^T
 ///   die wall:    B = P' e e^T + (P/r_i)(I_xy - e e^T)   (the normal turns with the particle)
-/// with P' = (3/2) n_H delta^(1/2). The force Jacobian of PHYSICS.md is K = dF/dx = -H.
+/// with P' = (3/2) n_H delta^(1/2). The force Jacobian of docs/physics.md §4.1 is K = dF/dx = -H.
 ///
 /// The pair's geometric term -(P/r)(I - n n^T) makes H indefinite (a compressed chain
 /// buckles); it is smaller than the normal term by delta/r. `Stiffness::exact` keeps

@@ -6,7 +6,7 @@
 
 namespace gcm::solver {
 
-/// The nonlocal contact formulation (Gonzalez & Cuitino 2012; PHYSICS.md section 3):
+/// The nonlocal contact formulation (Gonzalez & Cuitino 2012; docs/physics.md §3):
 ///   gNL_c = sum_{k in C(i), k != c} P_k C_i(c,k) + sum_{k in C(j), k != c} P_k C_j(c,k),
 /// C the Boussinesq compliance of the particle at the vertex (hertz.hpp), walls in the
 /// sums of their particle and with no sum of their own. Solved at fixed positions by

@@ -9,7 +9,7 @@
 namespace gcm::solver {
 
 /// The Hessian of the equilibrium problem with gNL following the positions, the
-/// dgNL/dx term PHYSICS.md section 3 says the staggered (frozen-gNL) model lacks.
+/// dgNL/dx term docs/physics.md §4.1 says the staggered (frozen-gNL) model lacks.
 ///
 /// Linearising the fixed point gNL = A P(g + gNL) at fixed A gives, for a displacement
 /// v, the change of the contact forces dP = q with q = D (dg + A q), D = dP/d(delta)
