@@ -17,14 +17,12 @@
 namespace gcm::solver::detail {
 namespace {
 
-// Newton steps in a row that were rejected, capped by the trust region or slow before a
-// relaxation phase starts. A slow step lowered max |net force| by less than kSlowStep:
-// the staggered nonlocal iteration (gNL frozen over a step, no dgNL/dx in the model) can
-// converge linearly at a rate near 1 with every step accepted and uncapped. On the
-// 100-sphere bed of `reproduce-paper.sh --spheres 100` (nonlocal, nu 0.35, rho 0.58) it
-// lowered the residual by 1.5 % per step from 1e-5, so the step ran out of its 200
-// Newton steps in every bisection and the run failed; its healthy linear rate on the
-// 800-sphere reference runs is about 0.5 (30 steps for ten decades).
+// Tunable constants of the strategy, each with one line of why; the measurements that
+// set them are in bench/RESULTS.md ("fire_newton's constants", round 19).
+
+// Newton steps in a row that were rejected, capped or slow (max |net force| down by less
+// than kSlowStep) before a relaxation phase: the staggered nonlocal iteration can creep
+// with every step accepted and uncapped.
 constexpr int kStallSteps = 5;
 constexpr double kSlowStep = 0.9;
 
@@ -32,69 +30,39 @@ constexpr double kSlowStep = 0.9;
 // before the solve gives up (Termination::stalled).
 constexpr int kNoProgressSteps = 20;
 
-// The harmonic relaxation of a packing below jamming runs in windows of kRelaxationWindow
-// FIRE iterations, the law's criterion checked every kCheckEvery, and earns another
-// window while the last one brought its lowest energy below kSurrogateProgress x the
-// lowest before. A packing that can still rearrange sheds its overlaps geometrically
-// until it meets the criterion; one that has jammed keeps a positive energy, stops
-// earning windows and goes on to Newton from near its jammed state. At the jamming step
-// of a 10,000-sphere bed (rho 0.612 -> 0.615) the energy fell by 0.5-0.87 per window for
-// 173,000 iterations and met the floor (28,500 contacts left at the end, for 30,000
-// degrees of freedom), where Hertz FIRE after one window would have needed millions
-// (its forces fall only as a power of time there). The next step (rho 0.618) levelled
-// off with 30,490 contacts: jammed. Whether the contacts outnumber the degrees of
-// freedom does not tell the two apart early: the 40,000-sphere bed at rho 0.622 had
-// 118,691 contacts for 118,467 after one window, and its energy still fell 15-fold.
+// The harmonic relaxation of an unloaded packing runs in windows of kRelaxationWindow
+// FIRE iterations (the law's criterion checked every kCheckEvery) and earns another
+// while the last one lowered its energy below kSurrogateProgress x the lowest before:
+// a packing that can rearrange sheds its overlaps geometrically, a jammed one levels off.
 constexpr int kRelaxationWindow = 5000;
 constexpr double kSurrogateProgress = 0.9;
 constexpr int kCheckEvery = 10;
 
-// FIRE on the law's energy is charged only for windows of kRelaxationWindow iterations
-// that made no progress: a window that lowered the lowest energy by kCreepProgress
-// (relative), or halved the lowest max |net force|, gives its iterations back to the
-// budget. At the jamming point the packing is marginal and creeps through
-// rearrangements: at the first jammed step of a 10,000-sphere bed (rho 0.615 -> 0.618)
-// Hertz FIRE lowered the energy by 0.07-13 % per window for 300,000-410,000 iterations
-// (332,696 in the run; the contacts going from 30,800 to 29,900 and back to 30,040)
-// before it found the jammed minimum, from where Newton converged in a few steps; with
-// a fixed budget of 50,000 the step stalled, was bisected into steps that met the same
-// marginal state, and had not converged after an hour.
+// FIRE on the law's energy is charged only for windows without progress (energy down by
+// kCreepProgress, or max |net force| down by kCreepForceProgress), so a packing creeping
+// through rearrangements at jamming is not cut off.
 constexpr double kCreepProgress = 1e-4;
 constexpr double kCreepForceProgress = 0.5;
 
-// During FIRE under the nonlocal law gNL is solved to kFixedPointForcing x the last
-// relative residual (max |net force| / mean P), and never looser than
-// kFixedPointLoosest: a relative gNL error tau moves a contact force by about
-// 1.5 tau max(g) / g, so the net forces by tens of tau mean P.
+// During FIRE under the nonlocal law gNL is solved to kFixedPointForcing x the relative
+// residual, never looser than kFixedPointLoosest: a relative gNL error tau moves the net
+// forces by tens of tau mean P.
 constexpr double kFixedPointForcing = 1e-3;
 constexpr double kFixedPointLoosest = 1e-4;
 
-// ... and not at every FIRE iteration: between solves gNL stays frozen (the paper's
-// staggered strategy, as in the Newton steps), and the next solve comes after as many
-// iterations as keep the drift of gNL, max |gNL change| / max (g + gNL), below
-// kStaleForcing x the relative residual (the drift is taken as linear in the
-// iterations, from the last interval; at most doubled, at most kMostFrozen). The
-// criterion and every hand-over still use gNL solved exactly. On the 800-sphere
-// nonlocal reference runs this cut the fixed-point iterations 3-6 fold and the run
-// time 4-5 fold (bench/RESULTS.md, round 12); a fixed interval of 20 made one step
-// of them take 524,000 FIRE iterations, one of 10 none.
+// ... and only as often as keeps the drift of gNL below kStaleForcing x the relative
+// residual (the interval at most doubled, at most kMostFrozen); the criterion and every
+// hand-over use gNL solved exactly.
 constexpr double kStaleForcing = 0.1;
 constexpr int kMostFrozen = 32;
 
-// The Newton model: the exact stiffness on the load-bearing backbone, the convex one
-// at particles with fewer than four contacts (see Stiffness::backbone). The exact
-// model everywhere stops CG at the first unstable particle; the convex one everywhere
-// converges only linearly on jammed packings (rate 0.94 per step measured on the
-// example bed at rho 0.63), because the geometric term softens their low modes.
+// The Newton model: the exact stiffness on the load-bearing backbone, the convex one at
+// particles with fewer than four contacts (Stiffness::backbone): exact everywhere stops
+// CG at the first unstable particle, convex everywhere converges only linearly.
 constexpr Stiffness kModel = Stiffness::backbone;
 
-// The exact nonlocal Jacobian (dgNL/dx with the change of the compliance with the
-// angles, nonlocal_tangent.hpp) is used below this relative residual; above it, where
-// the trust region caps the steps anyway, the frozen model's truncated CG is cheaper:
-// on a step of the 800-sphere reference run (rho 0.70 -> 0.74) GMRES took 500-2,750
-// iterations per capped step at residuals about 1, and 33-76 per step once below 1e-4,
-// where it converged quadratically (residual 7e-6, 3e-9, 2e-12) while the frozen model
-// stalled (30 Newton steps, 6 FIRE phases).
+// The exact nonlocal Jacobian (nonlocal_tangent.hpp) below this relative residual; above
+// it, where the trust region caps the steps anyway, the frozen model's CG is cheaper.
 constexpr double kCoupledBelow = 0.1;
 
 // The least Levenberg-Marquardt shift of the coupled model after a poor step (relative
