@@ -9,12 +9,11 @@ in numeric columns.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pandas as pd
 
-from .errors import FormatError
+from .errors import FormatError, read_json_document
 
 FORMAT = "gcm-report"
 FORMAT_VERSION = 1
@@ -82,16 +81,7 @@ class Report:
     def __init__(self, path):
         path = Path(path)
         self.path = path / "report.json" if path.is_dir() else path
-        with open(self.path, encoding="utf-8") as file:
-            try:
-                raw = json.load(file)
-            except json.JSONDecodeError as error:
-                raise FormatError(f"{self.path}: not JSON ({error})") from error
-        if not isinstance(raw, dict) or raw.get("format") != FORMAT:
-            raise FormatError(f"{self.path}: format: expected '{FORMAT}'")
-        if raw.get("format_version") != FORMAT_VERSION:
-            raise FormatError(f"{self.path}: format_version: expected {FORMAT_VERSION}, got "
-                              f"{raw.get('format_version')}")
+        raw = read_json_document(self.path, FORMAT, FORMAT_VERSION)
         if not isinstance(raw.get("runs"), list):
             raise FormatError(f"{self.path}: runs: missing or not an array")
         self.raw = raw

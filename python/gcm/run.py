@@ -7,13 +7,12 @@ frame, by increasing step.
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 import pandas as pd
 
-from .errors import FormatError
+from .errors import FormatError, read_json_document
 from .frame import Frame
 
 FORMAT = "gcm-run"
@@ -33,16 +32,7 @@ class Run:
         path = Path(path)
         self.path = path.parent if path.name == "run.json" else path
         self.manifest_path = self.path / "run.json"
-        with open(self.manifest_path, encoding="utf-8") as file:
-            try:
-                manifest = json.load(file)
-            except json.JSONDecodeError as error:
-                raise FormatError(f"{self.manifest_path}: not JSON ({error})") from error
-        if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
-            raise FormatError(f"{self.manifest_path}: format: expected '{FORMAT}'")
-        if manifest.get("format_version") != FORMAT_VERSION:
-            raise FormatError(f"{self.manifest_path}: format_version: expected {FORMAT_VERSION},"
-                              f" got {manifest.get('format_version')}")
+        manifest = read_json_document(self.manifest_path, FORMAT, FORMAT_VERSION)
         for key in ("status", "config", "frames", "materials"):
             if key not in manifest:
                 raise FormatError(f"{self.manifest_path}: {key}: missing")
