@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string_view>
 
+#include "gcm/core/atomic_file.hpp"
 #include "gcm/core/error.hpp"
 #include "gcm/fitting/power_law.hpp"
 

@@ -51,7 +51,4 @@ std::string tables_latex(const Report& report);
 /// Throws IoError when the file system refuses.
 void write_report(const Report& report, const std::filesystem::path& dir);
 
-/// Writes `text` to file atomically (file.tmp, flushed, renamed). Throws IoError.
-void write_file_atomically(const std::filesystem::path& file, const std::string& text);
-
 }  // namespace gcm::analysis
