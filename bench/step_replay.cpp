@@ -157,7 +157,7 @@ int run(int argc, char** argv) {
 
   std::vector<gcm::Material> materials;
   for (const auto& entry : config.particles.materials) materials.push_back(entry.material);
-  const auto law = gcm::solver::make_contact_law(to_string(config.law.type), config.law.nonlocal);
+  const auto law = gcm::solver::make_contact_law(config.law);
   gcm::EquilibriumOptions options = config.solver;
   options.threads = threads;
   if (coupled_tangent >= 0) options.coupled_tangent = coupled_tangent == 1;

@@ -1,3 +1,3 @@
 gcm_add_module(core
-  SOURCES src/material.cpp src/packing.cpp src/contact_set.cpp src/options.cpp src/config.cpp
+  SOURCES src/material.cpp src/packing.cpp src/contact_set.cpp src/options.cpp src/config.cpp src/law_config.cpp src/law_reader.cpp
   PUBLIC_DEPS Eigen3::Eigen)

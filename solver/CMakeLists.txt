@@ -7,10 +7,13 @@ gcm_add_module(solver
     src/equilibrium.cpp
     src/equilibrium_detail.cpp
     src/fire_newton.cpp
+    src/hertz_force.cpp
     src/hertz_law.cpp
     src/mechanics.cpp
     src/neighbour_search.cpp
     src/nonlocal_law.cpp
+    src/nonlocal_options.cpp
+    src/normal_force.cpp
     src/nonlocal_tangent.cpp
     src/preconditioned_lbfgs.cpp
     src/sparse_hessian.cpp

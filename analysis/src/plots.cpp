@@ -39,7 +39,7 @@ std::string gp_string(const std::string& text) {
 }
 
 std::string label(const RunAnalysis& run) {
-  const std::string law = run.info.law == "hertz" ? "Hertz" : run.info.law;
+  const std::string law = law_title(run.info);
   return fmt::format("{}, ν = {:.4g}", law, run.poisson_ratio);
 }
 
@@ -147,7 +147,7 @@ double two_term(const FitResult& fit, double x) {
 }
 
 double pressure_model(const RunAnalysis& run, const FitResult& fit, double rho) {
-  return run.info.law == "hertz" ? shifted(fit, rho) : two_term(fit, rho);
+  return run.info.traits.nonlocal_term ? two_term(fit, rho) : shifted(fit, rho);
 }
 
 // Uniform grid on (low, high]: a power law's left end is at its singular point.

@@ -153,8 +153,9 @@ void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference,
   }
   laws.coordination = fit_coordination_law(rho, z, {.floor = laws.jammed.last_unjammed_density});
   const std::string punch_model =
-      run.info.law == "hertz" ? "sigma = K_H (rho - rho_c)^beta_H"
-                              : "sigma = K_H (rho - rho_c)^beta_H + K_NL (rho - rho_c)^beta_NL";
+      run.info.traits.nonlocal_term
+          ? "sigma = K_H (rho - rho_c)^beta_H + K_NL (rho - rho_c)^beta_NL"
+          : "sigma = K_H (rho - rho_c)^beta_H";
   if (!laws.coordination.ok()) {
     laws.neighbours = needs("N - N_c = N_0 (Z - Z_c)^epsilon", "Z_c", laws.coordination);
     laws.pressure_punch = needs(punch_model, "rho_c", laws.coordination);
@@ -191,7 +192,8 @@ void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference,
     sigma_punch.push_back(f.pressure.punch);
     sigma_wall.push_back(f.pressure.die_wall);
   }
-  if (run.info.law == "hertz") {
+  // A local law's pressure is one power law; a nonlocal term adds the second.
+  if (!run.info.traits.nonlocal_term) {
     laws.pressure_punch = fit_hertz_pressure(rho_p, sigma_punch, rho_c);
     laws.pressure_wall = fit_hertz_pressure(rho_p, sigma_wall, rho_c);
   } else {
@@ -229,10 +231,10 @@ void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference,
 
 const RunAnalysis* find_hertz_reference(const std::vector<RunAnalysis>& runs,
                                         const RunAnalysis& run) {
-  if (run.info.law == "hertz") return nullptr;
+  if (!run.info.traits.wants_hertz_reference()) return nullptr;
   const RunAnalysis* found = nullptr;
   for (const RunAnalysis& candidate : runs) {
-    if (&candidate == &run || candidate.info.law != "hertz" ||
+    if (&candidate == &run || !candidate.info.traits.is_hertz() ||
         std::abs(candidate.poisson_ratio - run.poisson_ratio) > 1e-9) {
       continue;
     }
@@ -242,6 +244,10 @@ const RunAnalysis* find_hertz_reference(const std::vector<RunAnalysis>& runs,
     }
   }
   return found;
+}
+
+std::string law_title(const RunInfo& info) {
+  return info.traits.is_hertz() ? "Hertz" : info.law;
 }
 
 std::vector<int> representative_frames(const RunAnalysis& run, int count) {
@@ -262,11 +268,14 @@ std::vector<int> representative_frames(const RunAnalysis& run, int count) {
 }
 
 void fit_all_laws(std::vector<RunAnalysis>& runs, const AnalysisOptions& options) {
+  // The runs that may be references first, then those that hold a reference's terms.
   for (RunAnalysis& run : runs) {
-    if (run.info.law == "hertz") fit_laws(run, nullptr, options);
+    if (!run.info.traits.wants_hertz_reference()) fit_laws(run, nullptr, options);
   }
   for (RunAnalysis& run : runs) {
-    if (run.info.law != "hertz") fit_laws(run, find_hertz_reference(runs, run), options);
+    if (run.info.traits.wants_hertz_reference()) {
+      fit_laws(run, find_hertz_reference(runs, run), options);
+    }
   }
 }
 

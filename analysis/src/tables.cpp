@@ -53,7 +53,7 @@ std::string latex_value(const Cell& c) {
 }
 
 std::string latex_label(const RunAnalysis& run) {
-  const std::string law = run.info.law == "hertz" ? "Hertz" : run.info.law;
+  const std::string law = law_title(run.info);
   return fmt::format("{}, $\\nu={:.4g}$", law, run.poisson_ratio);
 }
 
@@ -94,7 +94,7 @@ std::vector<Cell> coordination_cells(const RunAnalysis& run) {
 
 // K_H, beta_H, eq. 4 (punch only), K_NL, beta_NL.
 std::vector<Cell> pressure_cells(const RunAnalysis& run, const FitResult& fit, bool punch) {
-  const bool hertz = run.info.law == "hertz";
+  const bool hertz = !run.info.traits.nonlocal_term;
   std::vector<Cell> cells{cell(fit, "K_H", kMegapascal), cell(fit, "beta_H")};
   cells.push_back(punch
                       ? Cell{fmt::format("{:.4g}", run.hertz_stiffness_estimate / kMegapascal), {}}
@@ -112,7 +112,7 @@ std::vector<Cell> pressure_cells(const RunAnalysis& run, const FitResult& fit, b
 }  // namespace
 
 std::string run_label(const RunAnalysis& run) {
-  const std::string law = run.info.law == "hertz" ? "Hertz" : run.info.law;
+  const std::string law = law_title(run.info);
   return fmt::format("{}, nu = {:.4g}", law, run.poisson_ratio);
 }
 

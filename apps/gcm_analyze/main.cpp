@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
         existing = &sources.back();
       }
       existing->info.role = analysis::RunRole::hertz_reference;
-      if (existing->info.law != "hertz") {
+      if (!existing->info.traits.is_hertz()) {
         throw gcm::InputError(fmt::format("--hertz-reference {}: the run's law is '{}', not hertz",
                                           dir.string(), existing->info.law));
       }
@@ -180,7 +180,7 @@ int main(int argc, char** argv) {
     analysis::fit_all_laws(report.runs, options);
     if (!references.empty()) {
       for (const auto& run : report.runs) {
-        if (run.info.law != "hertz" && run.laws.hertz_reference.empty()) {
+        if (run.info.traits.wants_hertz_reference() && run.laws.hertz_reference.empty()) {
           progress.message(fmt::format(
               "gcm-analyze: warning: {}: no --hertz-reference with nu = {:.4g}: K_H and beta_H "
               "fitted free",

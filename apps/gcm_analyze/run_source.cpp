@@ -24,7 +24,8 @@ RunSource open_run(const std::filesystem::path& dir, analysis::RunRole role) {
   source.dir = dir;
   source.manifest = io::read_run(dir);
   source.info.path = dir.string();
-  source.info.law = to_string(source.manifest.config.law.type);
+  source.info.law = source.manifest.config.law.type;
+  source.info.traits = source.manifest.law_traits;
   for (const MaterialEntry& entry : source.manifest.config.particles.materials) {
     source.info.materials.push_back(entry.material);
   }

@@ -138,6 +138,12 @@ void restore_vtk_output(const io::RunDirectory& run, const std::vector<Material>
   io::write_vtk_series(run.dir(), run.manifest().frames);
 }
 
+/// A key of the resolved law section as written, for a warning that names it.
+std::string law_key(const LawConfig& law, std::string_view key) {
+  const LawValue* value = law.find(key);
+  return value != nullptr ? describe(*value) : "(not a key of law '" + law.type + "')";
+}
+
 /// Marks the run failed with `reason` as far as the file system allows: "" when run.json
 /// now says so, otherwise why it could not be rewritten (a full disk, say).
 std::string mark_failed(io::RunDirectory& run, const std::string& reason) {
@@ -156,7 +162,9 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
   if (request.threads > 0) config.solver.threads = request.threads;
   if (config.solver.threads > 0) omp_set_num_threads(config.solver.threads);
   const int threads = omp_get_max_threads();
-  const auto law = solver::make_contact_law(to_string(config.law.type), config.law.nonlocal);
+  // The law reads its own keys; run.json records them resolved, which a --resume compares.
+  config.law = solver::resolved(config.law);
+  const auto law = solver::make_contact_law(config.law);
   const std::vector<Material> materials = materials_of(config);
   const bool vtk = config.output.vtk;
 
@@ -200,7 +208,8 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
       run.emplace(io::RunDirectory::create(
           request.out, config,
           io::current_provenance(threads,
-                                 config.bed.method == BedMethod::ballistic ? config.bed.seed : 0)));
+                                 config.bed.method == BedMethod::ballistic ? config.bed.seed : 0),
+          law->traits()));
     }
   }
 
@@ -285,7 +294,7 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
             "warning: step {}: {} active contacts have gaps beyond the nonlocal reach "
             "(law.near_gap = {} R; deepest closed gap {:.3g} R): their forces depend on the "
             "neighbour skin; rerun with a larger law.near_gap",
-            step, report.reach.beyond_reach, config.law.nonlocal.near_gap,
+            step, report.reach.beyond_reach, law_key(config.law, "near_gap"),
             report.reach.deepest_gap / packing.radii.mean()));
       }
       if (report.clamped_angles > 0) {
@@ -294,7 +303,7 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
             "sin(theta/2) below "
             "law.min_half_angle_sine = {} and were clamped (contacts nearly on top of each "
             "other: deformations beyond the law's validated range)",
-            step, report.clamped_angles, config.law.nonlocal.min_half_angle_sine));
+            step, report.clamped_angles, law_key(config.law, "min_half_angle_sine")));
       }
       if (step % config.output.every == 0 || step == steps) {
         record_frame(*run, next,

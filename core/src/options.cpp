@@ -14,23 +14,6 @@ bool in_open_closed(double value, double low, double high) {
 
 }  // namespace
 
-std::string NonlocalOptions::validate() const {
-  if (!in_open_closed(tolerance, 0.0, 1e-3)) return "tolerance must be in (0, 1e-3]";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (anderson_depth < 0 || anderson_depth > 20) return "anderson_depth must be in [0, 20]";
-  if (!in_open_closed(relaxation, 0.0, 1.0)) return "relaxation must be in (0, 1]";
-  if (!std::isfinite(near_gap) || near_gap < 0.0 || near_gap > 1.0) {
-    return "near_gap must be in [0, 1]";
-  }
-  if (!in_open_closed(min_half_angle_sine, 0.0, 0.5)) {
-    return "min_half_angle_sine must be in (0, 0.5]";
-  }
-  if (!std::isfinite(divergence_radii) || divergence_radii <= 0.0) {
-    return "divergence_radii must be > 0";
-  }
-  return {};
-}
-
 std::string EquilibriumOptions::validate() const {
   if (!in_open_closed(force_tolerance, 0.0, 1e-2)) return "force_tolerance must be in (0, 1e-2]";
   if (!std::isfinite(absolute_force_floor) || absolute_force_floor < 0.0 ||
@@ -147,16 +130,6 @@ BedMethod bed_method_from_string(const std::string& name) {
   if (name == "ballistic") return BedMethod::ballistic;
   if (name == "file") return BedMethod::file;
   throw InputError("unknown bed method '" + name + "' (allowed: ballistic, file)");
-}
-
-std::string to_string(LawType law) {
-  return law == LawType::hertz ? "hertz" : "nonlocal";
-}
-
-LawType law_from_string(const std::string& name) {
-  if (name == "hertz") return LawType::hertz;
-  if (name == "nonlocal") return LawType::nonlocal;
-  throw InputError("unknown law '" + name + "' (allowed: hertz, nonlocal)");
 }
 
 }  // namespace gcm

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "atomic_file.hpp"
@@ -257,24 +259,41 @@ void read_die(const ObjectReader& top, DieConfig& die) {
   if (!(die.diameter > 0.0)) reader.check("diameter must be > 0 (m)");
 }
 
+// The law section is kept as written: the law named by `type` reads its own keys when
+// the solver makes it (gcm/core/law_reader.hpp), since io may not depend on the solver.
+// Here only its shape: an object, `type` a string, every other value a scalar.
 void read_law(const ObjectReader& top, LawConfig& law) {
+  law.where = top.path_of("law").source() + ": " + top.path_of("law").path();
   const Json* value = top.find("law");
   if (value == nullptr) return;
-  const ObjectReader reader(*value, top.path_of("law"),
-                            {"type", "tolerance", "max_iterations", "anderson_depth", "relaxation",
-                             "near_gap", "min_half_angle_sine", "divergence_radii"});
-  std::string type = to_string(law.type);
-  reader.read("type", type);
-  law.type = parse_enum(reader, "type", type, law_from_string);
-  NonlocalOptions& options = law.nonlocal;
-  reader.read("tolerance", options.tolerance);
-  reader.read("max_iterations", options.max_iterations);
-  reader.read("anderson_depth", options.anderson_depth);
-  reader.read("relaxation", options.relaxation);
-  reader.read("near_gap", options.near_gap);
-  reader.read("min_half_angle_sine", options.min_half_angle_sine);
-  reader.read("divergence_radii", options.divergence_radii);
-  reader.check(options.validate());
+  const JsonPath where = top.path_of("law");
+  if (!value->is_object()) where.fail("must be a JSON object, got " + describe(*value));
+  for (const auto& item : value->items()) {
+    const JsonPath path = where.key(item.key());
+    const Json& entry = item.value();
+    if (item.key() == "type") {
+      law.type = to_string(entry, path);
+    } else if (entry.is_boolean()) {
+      law.settings.push_back({item.key(), entry.get<bool>()});
+    } else if (entry.is_number_integer()) {
+      if (entry.is_number_unsigned() &&
+          entry.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX)) {
+        path.fail("must be an integer below 2^63, got " + describe(entry));
+      }
+      law.settings.push_back({item.key(), entry.get<std::int64_t>()});
+    } else if (entry.is_number()) {
+      law.settings.push_back({item.key(), to_double(entry, path)});
+    } else if (entry.is_string()) {
+      law.settings.push_back({item.key(), entry.get<std::string>()});
+    } else {
+      path.fail("must be a number, a boolean or a string, got " + describe(entry));
+    }
+  }
+}
+
+// A law key's value as JSON.
+OrderedJson law_value_to_json(const LawValue& value) {
+  return std::visit([](const auto& scalar) { return OrderedJson(scalar); }, value);
 }
 
 void read_compaction(const ObjectReader& top, CompactionOptions& compaction) {
@@ -458,16 +477,11 @@ OrderedJson config_to_json_value(const SimulationConfig& config) {
     if (config.bed.dump_step) bed["dump_step"] = *config.bed.dump_step;
   }
 
-  const NonlocalOptions& nonlocal = config.law.nonlocal;
   OrderedJson law;
-  law["type"] = to_string(config.law.type);
-  law["tolerance"] = nonlocal.tolerance;
-  law["max_iterations"] = nonlocal.max_iterations;
-  law["anderson_depth"] = nonlocal.anderson_depth;
-  law["relaxation"] = nonlocal.relaxation;
-  law["near_gap"] = nonlocal.near_gap;
-  law["min_half_angle_sine"] = nonlocal.min_half_angle_sine;
-  law["divergence_radii"] = nonlocal.divergence_radii;
+  law["type"] = config.law.type;
+  for (const LawSetting& setting : config.law.settings) {
+    law[setting.key] = law_value_to_json(setting.value);
+  }
 
   const CompactionOptions& compaction = config.compaction;
   OrderedJson compaction_json;

@@ -85,7 +85,7 @@ RunDirectory::RunDirectory(std::filesystem::path dir, RunLock lock, RunManifest 
     : dir_(std::move(dir)), lock_(std::move(lock)), manifest_(std::move(manifest)) {}
 
 RunDirectory RunDirectory::create(const std::filesystem::path& dir, const SimulationConfig& config,
-                                  const Provenance& provenance) {
+                                  const Provenance& provenance, const LawTraits& law_traits) {
   make_directories(dir);
   RunLock lock(dir);  // before looking: a concurrent create must fail on the lock
   std::error_code error;
@@ -102,6 +102,7 @@ RunDirectory RunDirectory::create(const std::filesystem::path& dir, const Simula
   RunManifest manifest;
   manifest.config = config;
   manifest.provenance = provenance;
+  manifest.law_traits = law_traits;
   RunDirectory run(dir, std::move(lock), std::move(manifest));
   run.save();
   return run;

@@ -127,6 +127,22 @@ FrameRecord read_record(const Json& value, const JsonPath& where) {
   return record;
 }
 
+// run.json files written before the traits were recorded knew two laws only.
+LawTraits read_law_traits(const ObjectReader& top, const LawConfig& law) {
+  const Json* value = top.find("law_traits");
+  if (value == nullptr) {
+    if (law.type == "hertz") return {.nonlocal_term = false, .hertz_normal_force = true};
+    if (law.type == "nonlocal") return {.nonlocal_term = true, .hertz_normal_force = true};
+    top.path_of("law_traits").fail("missing (required for law '" + law.type + "')");
+  }
+  const ObjectReader reader(*value, top.path_of("law_traits"),
+                            {"nonlocal_term", "hertz_normal_force"}, UnknownKeys::ignore);
+  LawTraits traits;
+  reader.read_required("nonlocal_term", traits.nonlocal_term);
+  reader.read_required("hertz_normal_force", traits.hertz_normal_force);
+  return traits;
+}
+
 Provenance read_provenance(const Json& value, const JsonPath& where) {
   const ObjectReader reader(
       value, where, {"gcm_version", "git_commit", "compiler", "threads", "start_time", "seed"},
@@ -238,6 +254,9 @@ std::string run_to_json(const RunManifest& manifest) {
   root["units"] = units_json();
   root["materials"] = materials_json(manifest.config);
   root["config"] = detail::config_to_json_value(manifest.config);
+  OrderedJson& traits = root["law_traits"];
+  traits["nonlocal_term"] = manifest.law_traits.nonlocal_term;
+  traits["hertz_normal_force"] = manifest.law_traits.hertz_normal_force;
   OrderedJson frames = OrderedJson::array();
   for (const FrameRecord& record : manifest.frames) frames.push_back(record_json(record));
   root["frames"] = std::move(frames);
@@ -248,7 +267,7 @@ RunManifest parse_run(std::string_view json_text, const std::string& source) {
   const Json root = detail::parse_strict(json_text, source);
   const ObjectReader reader(root, JsonPath(source),
                             {"format", "format_version", "status", "message", "provenance", "units",
-                             "materials", "config", "frames"},
+                             "materials", "config", "law_traits", "frames"},
                             UnknownKeys::ignore);
   std::string format;
   reader.read_required("format", format);
@@ -282,6 +301,7 @@ RunManifest parse_run(std::string_view json_text, const std::string& source) {
         .fail(fmt::format("{} disagrees with config.bed.seed {}", manifest.provenance.seed,
                           manifest.config.bed.seed));
   }
+  manifest.law_traits = read_law_traits(reader, manifest.config.law);
   check_units(reader.require("units"), reader.path_of("units"));
   check_materials(reader.require("materials"), reader.path_of("materials"), manifest.config);
 

@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include "gcm/core/error.hpp"
-#include "gcm/solver/hertz.hpp"
 
 namespace gcm::solver {
 namespace {
@@ -125,8 +124,9 @@ Frame make_frame(const EquilibriumState& state, int step, std::string_view law_n
   for (int c = 0; c < network.size(); ++c) {
     const double delta = network.gap[c] + state.nonlocal[c];
     if (!(delta > 0.0)) continue;
-    frame.contacts.push_back(network.first[c], network.second[c], network.gap[c], state.nonlocal[c],
-                             mechanics.force[c], contact_radius(network.reduced_radius[c], delta));
+    frame.contacts.push_back(
+        network.first[c], network.second[c], network.gap[c], state.nonlocal[c], mechanics.force[c],
+        network.normal_force().contact_radius(network.reduced_radius[c], delta));
   }
   return frame;
 }

@@ -7,14 +7,14 @@
 #include <emmintrin.h>
 #endif
 
-#include "gcm/solver/hertz.hpp"
 #include "gcm/solver/neighbour_search.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
 
-ContactNetwork::ContactNetwork(const Packing& packing, double reach, double skin)
-    : radius(packing.radii), reach_(reach), skin_(skin) {
+ContactNetwork::ContactNetwork(const Packing& packing, double reach, double skin,
+                               const NormalForce& force)
+    : radius(packing.radii), force_(&force), reach_(reach), skin_(skin) {
   material.reserve(packing.size());
   for (int p = 0; p < packing.size(); ++p) material.push_back(packing.material_of(p));
 }
@@ -84,18 +84,20 @@ void ContactNetwork::rebuild(const Eigen::Matrix3Xd& positions, const Die& die,
 void ContactNetwork::set_topology() {
   const int count = particle_count();
   const int contacts = size();
-  hertz.resize(contacts);
+  coefficient.resize(contacts);
   reduced_radius.resize(contacts);
+  surrogate_stiffness.resize(contacts);
   for (int c = 0; c < contacts; ++c) {
     const int i = first[c];
     const int j = second[c];
     if (is_wall(j)) {
-      hertz[c] = hertz_wall_coefficient(material[i], radius[i]);
+      coefficient[c] = force_->wall_coefficient(material[i], radius[i]);
       reduced_radius[c] = radius[i];
     } else {
-      hertz[c] = hertz_pair_coefficient(material[i], radius[i], material[j], radius[j]);
+      coefficient[c] = force_->pair_coefficient(material[i], radius[i], material[j], radius[j]);
       reduced_radius[c] = 1.0 / (1.0 / radius[i] + 1.0 / radius[j]);
     }
+    surrogate_stiffness[c] = force_->slope(coefficient[c], 1e-3 * reduced_radius[c]);
   }
 
   first_offset.assign(count + 1, 0);

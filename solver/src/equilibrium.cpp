@@ -56,7 +56,7 @@ EquilibriumState::EquilibriumState(const Packing& packing, const Die& die_, cons
     : positions(packing.positions),
       die(die_),
       network(packing, law.reach(packing.radii.mean()),
-              options.neighbour_skin * packing.radii.mean()) {
+              options.neighbour_skin * packing.radii.mean(), law.normal_force()) {
   network.rebuild(positions, die);
   nonlocal.assign(network.size(), 0.0);
 }

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "gcm/solver/hertz.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
@@ -61,14 +60,17 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     mechanics.block.clear();
   }
 
-  // One pass for the forces and every sum over contacts. Raw pointers: the compiler
-  // cannot tell that the stores leave the vectors' own data pointers alone.
+  // Per chunk, the forces (the law's NormalForce, or the surrogate) and then every sum
+  // over its contacts, in contact order. Raw pointers: the compiler cannot tell that the
+  // stores leave the vectors' own data pointers alone.
   const double* const gap = network.gap.data();
-  const double* const hertz = network.hertz.data();
-  const double* const reduced_radius = network.reduced_radius.data();
+  const double* const coefficient = network.coefficient.data();
+  const double* const surrogate = network.surrogate_stiffness.data();
+  const double* const gnl = nonlocal.data();
   const int* const second = network.second.data();
   double* const force_out = mechanics.force.data();
   double* const slope_out = mechanics.slope.data();
+  const NormalForce& normal = network.normal_force();
   // Chunks of grain().chunk particles, each summing the contacts whose first particle it holds
   // (a contiguous range, in list order). Open candidates add exact zeros, so the sums are
   // those of the closed contacts in a fixed order: the same bits whatever the skin and
@@ -82,26 +84,24 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     ChunkSums sums;
     const int begin = first_offset[chunk * chunk_size];
     const int end = first_offset[std::min(particles, (chunk + 1) * chunk_size)];
-    for (int c = begin; c < end; ++c) {
-      // No branch on open contacts here (about half the candidates, in no pattern a
-      // predictor can learn): they add exact zeros, so the sums are the same bits.
-      // std::max(0, x) is maxsd, and NaN gives 0.
-      const double delta = gap[c] + nonlocal[c];
-      const double overlap = std::max(0.0, delta);
-      const double open = delta > 0.0 ? 1.0 : 0.0;
-      double force, slope, energy;
-      if (potential == Potential::hertz) {
-        force = hertz_force(hertz[c], overlap);
-        slope = hertz_force_derivative(hertz[c], overlap);
-        energy = 0.4 * force * overlap;
-      } else {
-        slope = harmonic_stiffness(hertz[c], reduced_radius[c]) * open;
-        force = slope * overlap;
-        energy = 0.5 * force * overlap;
+    // The law's force over the chunk in one call (no virtual call per contact).
+    if (potential == Potential::hertz) {
+      sums.energy = normal.evaluate(coefficient, gap, gnl, begin, end, force_out, slope_out);
+    } else {
+      for (int c = begin; c < end; ++c) {
+        const double delta = gap[c] + gnl[c];
+        const double overlap = std::max(0.0, delta);
+        const double slope = surrogate[c] * (delta > 0.0 ? 1.0 : 0.0);
+        const double force = slope * overlap;
+        sums.energy += 0.5 * force * overlap;
+        force_out[c] = force;
+        slope_out[c] = slope;
       }
-      sums.energy += energy;
+    }
+    for (int c = begin; c < end; ++c) {
+      const double force = force_out[c];
       sums.total += force;
-      sums.active += delta > 0.0 ? 1 : 0;
+      sums.active += gap[c] + gnl[c] > 0.0 ? 1 : 0;
       switch (second[c]) {
         case kLowerPunch:
           sums.lower += force;
@@ -115,8 +115,6 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
         default:
           break;
       }
-      force_out[c] = force;
-      slope_out[c] = slope;
     }
     partial[chunk] = sums;
   }

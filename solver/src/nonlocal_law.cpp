@@ -7,10 +7,36 @@
 #include <cmath>
 #include <span>
 
+#include "gcm/core/law_reader.hpp"
 #include "gcm/solver/hertz.hpp"
 #include "reduction.hpp"
 
 namespace gcm::solver {
+
+std::unique_ptr<ContactLaw> NonlocalLaw::make(const LawConfig& section) {
+  const LawReader reader(section, {"tolerance", "max_iterations", "anderson_depth", "relaxation",
+                                   "near_gap", "min_half_angle_sine", "divergence_radii"});
+  NonlocalOptions options;
+  reader.read("tolerance", options.tolerance);
+  reader.read("max_iterations", options.max_iterations);
+  reader.read("anderson_depth", options.anderson_depth);
+  reader.read("relaxation", options.relaxation);
+  reader.read("near_gap", options.near_gap);
+  reader.read("min_half_angle_sine", options.min_half_angle_sine);
+  reader.read("divergence_radii", options.divergence_radii);
+  reader.check(options.validate());
+  return std::make_unique<NonlocalLaw>(options);
+}
+
+std::vector<LawSetting> NonlocalLaw::settings() const {
+  return {{"tolerance", options_.tolerance},
+          {"max_iterations", std::int64_t{options_.max_iterations}},
+          {"anderson_depth", std::int64_t{options_.anderson_depth}},
+          {"relaxation", options_.relaxation},
+          {"near_gap", options_.near_gap},
+          {"min_half_angle_sine", options_.min_half_angle_sine},
+          {"divergence_radii", options_.divergence_radii}};
+}
 
 // The couplings of each particle p, C_p(c_a, c_b) for a < b in p's incidence order, row
 // by row: the pair's value once, written in order. The half-angle is computed from the
@@ -142,9 +168,14 @@ NonlocalSummary NonlocalLaw::solve_nonlocal(const ContactNetwork& network,
   // for any thread count. Each value is read once, in order (A stored by rows read every
   // value twice, with its index, and cost as much to build as a product).
   auto apply = [&](const Eigen::VectorXd& g_nonlocal, Eigen::VectorXd& image) {
+    // The law's force in blocks of contacts: one virtual call per block, not per contact.
+    constexpr int kBlock = 1024;
+    const int blocks = (count + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static) if (parallel)
-    for (int c = 0; c < count; ++c) {
-      force[c] = hertz_force(network.hertz[c], network.gap[c] + g_nonlocal[c]);
+    for (int block = 0; block < blocks; ++block) {
+      network.normal_force().forces(network.coefficient.data(), network.gap.data(),
+                                    g_nonlocal.data(), block * kBlock,
+                                    std::min(count, (block + 1) * kBlock), force.data());
     }
 #pragma omp parallel if (parallel)
     {

@@ -62,9 +62,10 @@ fs::path write_run(const fs::path& dir, const std::string& law = "hertz") {
       "law": {{"type": "{}"}}}})",
                   kBed.particles(), 2.0 * kBed.die_radius_radii * kBed.radius, law);
   const SimulationConfig parsed = io::parse_config(config, dir.parent_path(), "test.json");
-  io::RunDirectory run = io::RunDirectory::create(dir, parsed, io::current_provenance(1, 3));
   analysis::testing::LatticeBed bed = kBed;
   bed.law = law;
+  io::RunDirectory run =
+      io::RunDirectory::create(dir, parsed, io::current_provenance(1, 3), bed.traits());
   for (std::size_t k = 0; k < kDensities.size(); ++k) {
     const int step = static_cast<int>(k);
     run.commit_frame(

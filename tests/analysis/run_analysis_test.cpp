@@ -37,6 +37,7 @@ RunAnalysis synthetic_run(const LatticeBed& lattice, const SyntheticLaws& laws,
                           const std::vector<double>& rho = series()) {
   RunInfo info{.path = std::move(path),
                .law = lattice.law,
+               .traits = lattice.traits(),
                .materials = {lattice.material},
                .status = "complete"};
   return analyze_run(
@@ -188,6 +189,29 @@ TEST(RunAnalysis, NonlocalRunsHoldTheHertzTermOfTheSameNu) {
   fit_all_laws(alone, options);
   EXPECT_TRUE(alone[0].laws.hertz_reference.empty());
   EXPECT_NE(alone[0].laws.pressure_punch.message.find("fitted free"), std::string::npos);
+}
+
+TEST(RunAnalysis, ALawIsFittedByItsTraitsNotItsName) {
+  // A law the analysis has never heard of, local and not Hertz's force: one power law for
+  // its pressures, no Hertz reference, and it is no reference for a nonlocal run either.
+  const AnalysisOptions options = statistics_only();
+  LatticeBed nonlocal_bed = bed();
+  nonlocal_bed.law = "nonlocal";
+  SyntheticLaws nonlocal;
+  nonlocal.k_nl = 3466e6;
+  std::vector<RunAnalysis> runs;
+  runs.push_back(synthetic_run(bed(), SyntheticLaws{}, options, -1, "spring-0.35"));
+  runs[0].info.law = "spring";
+  runs[0].info.traits = {.nonlocal_term = false, .hertz_normal_force = false};
+  runs.push_back(synthetic_run(nonlocal_bed, nonlocal, options, -1, "nonlocal-0.35"));
+  fit_all_laws(runs, options);
+  EXPECT_EQ(runs[0].laws.pressure_punch.model, "sigma = K_H (rho - rho_c)^beta_H");
+  EXPECT_EQ(runs[0].laws.pressure_punch.find("K_NL"), nullptr);
+  EXPECT_EQ(find_hertz_reference(runs, runs[0]), nullptr);
+  EXPECT_EQ(find_hertz_reference(runs, runs[1]), nullptr);  // a spring run is no Hertz run
+  EXPECT_TRUE(runs[1].laws.hertz_reference.empty());
+  EXPECT_EQ(law_title(runs[0].info), "spring");
+  EXPECT_EQ(law_title(RunInfo{.law = "hertz"}), "Hertz");
 }
 
 TEST(RunAnalysis, DistributionFitsFollowTheConstruction) {

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "gcm/core/frame.hpp"
+#include "gcm/core/law_traits.hpp"
 
 namespace gcm::analysis::testing {
 
@@ -103,6 +104,11 @@ struct LatticeBed {
   Material material{.young_modulus = 7e9, .poisson_ratio = 0.35};
   double eps_tol = 5e-5;  ///< the threshold the floor of the overlaps respects
   std::string law = "hertz";
+
+  /// The traits gcm-simulate records for `law` ("hertz" or "nonlocal": Hertz's force).
+  LawTraits traits() const {
+    return {.nonlocal_term = law == "nonlocal", .hertz_normal_force = true};
+  }
 
   /// Lattice sites (x, y) inside the die: centres at most D/2 - R from the axis.
   std::vector<Eigen::Vector2d> sites() const {

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     const gcm::SimulationConfig parsed =
         gcm::io::parse_config(config, out.parent_path(), "synthetic.json");
     gcm::io::RunDirectory run =
-        gcm::io::RunDirectory::create(out, parsed, gcm::io::current_provenance(1, 1));
+        gcm::io::RunDirectory::create(out, parsed, gcm::io::current_provenance(1, 1), bed.traits());
     gcm::analysis::testing::SyntheticLaws laws;
     if (law == "nonlocal") laws.k_nl = 3466e6;
     // Uniform in punch displacement: H from H(0.575) to H(1).

@@ -12,7 +12,6 @@ namespace gcm {
 namespace {
 
 TEST(Options, DefaultsAreValid) {
-  EXPECT_EQ(NonlocalOptions{}.validate(), "");
   EXPECT_EQ(EquilibriumOptions{}.validate(), "");
   EXPECT_EQ(CompactionOptions{}.validate(), "");
 }
@@ -21,9 +20,6 @@ TEST(Options, ValidateNamesTheField) {
   EquilibriumOptions equilibrium;
   equilibrium.force_tolerance = 0.0;
   EXPECT_NE(equilibrium.validate().find("force_tolerance"), std::string::npos);
-  NonlocalOptions nonlocal;
-  nonlocal.relaxation = 1.5;
-  EXPECT_NE(nonlocal.validate().find("relaxation"), std::string::npos);
   CompactionOptions compaction;
   compaction.schedule = Schedule::list;
   compaction.densities = {0.6, 0.59};
@@ -49,9 +45,6 @@ TEST(Options, SkipIsAnIncreasingPairOfDensities) {
 }
 
 TEST(Options, EnumsRejectUnknownNames) {
-  EXPECT_EQ(law_from_string("nonlocal"), LawType::nonlocal);
-  EXPECT_EQ(to_string(LawType::hertz), "hertz");
-  EXPECT_THROW(law_from_string("Hertz"), InputError);
   EXPECT_THROW(schedule_from_string("uniform"), InputError);
   EXPECT_THROW(bed_method_from_string(""), InputError);
 }

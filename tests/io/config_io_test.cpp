@@ -105,8 +105,15 @@ const MalformedConfig kMalformed[] = {
     {"young_modulus_overflows_to_infinity",
      config(particles_with_material(R"({"young_modulus": 1e999, "poisson_ratio": 0.35})")),
      "particles.materials[0].young_modulus: number overflow parsing '1e999'"},
-    {"integer_field_given_2_0", config(kParticles, kDie, R"("law": {"anderson_depth": 2.0})"),
-     "law.anderson_depth: must be an integer, got 2.0"},
+    // the law's own keys are read by the law (tests/solver/law_config_test.cpp): here their shape
+    {"law_key_null", config(kParticles, kDie, R"("law": {"tolerance": null})"),
+     "law.tolerance: must be a number, a boolean or a string, got null"},
+    {"law_key_an_array", config(kParticles, kDie, R"("law": {"type": "nonlocal", "x": [1]})"),
+     "law.x: must be a number, a boolean or a string, got [1]"},
+    {"law_type_a_number", config(kParticles, kDie, R"("law": {"type": 3})"),
+     "law.type: must be a string, got 3"},
+    {"law_not_an_object", config(kParticles, kDie, R"("law": "hertz")"),
+     "law: must be a JSON object, got \"hertz\""},
     {"vtk_as_number", config(kParticles, kDie, R"("output": {"vtk": 1})"),
      "output.vtk: must be true or false, got 1"},
     {"force_tolerance_as_string",
@@ -169,8 +176,6 @@ const MalformedConfig kMalformed[] = {
     {"densities_decreasing",
      config(kParticles, kDie, R"("compaction": {"schedule": "list", "densities": [0.6, 0.59]})"),
      "compaction.densities: must increase, got [0.6,0.59]"},
-    {"law_tolerance_too_loose", config(kParticles, kDie, R"("law": {"tolerance": 0.1})"),
-     "law.tolerance: must be in (0, 1e-3], got 0.1"},
     {"threads_negative", config(kParticles, kDie, R"("solver": {"threads": -1})"),
      "solver.threads: must be in [0, 1024], got -1"},
     {"every_zero", config(kParticles, kDie, R"("output": {"every": 0})"),
@@ -178,8 +183,6 @@ const MalformedConfig kMalformed[] = {
     {"seed_negative", config(kParticles, kDie, R"("bed": {"method": "ballistic", "seed": -1})"),
      "bed.seed: must be a non-negative integer, got -1"},
     // enumerations
-    {"law_type_capitalised", config(kParticles, kDie, R"("law": {"type": "Hertz"})"),
-     "law.type: unknown law 'Hertz' (allowed: hertz, nonlocal)"},
     {"schedule_unknown", config(kParticles, kDie, R"("compaction": {"schedule": "uniform"})"),
      "compaction.schedule: unknown schedule 'uniform' (allowed: displacement, density, list)"},
     {"bed_method_unknown", config(kParticles, kDie, R"("bed": {"method": "random"})"),
@@ -393,7 +396,9 @@ TEST(ConfigRead, DesignExampleGivesItsValues) {
   EXPECT_EQ(c.die.diameter, 0.01);
   EXPECT_EQ(c.bed.method, BedMethod::ballistic);
   EXPECT_EQ(c.bed.seed, 1u);
-  EXPECT_EQ(c.law.type, LawType::nonlocal);
+  EXPECT_EQ(c.law.type, "nonlocal");
+  EXPECT_TRUE(c.law.settings.empty());
+  EXPECT_EQ(c.law.where, "design.json: law");
   EXPECT_EQ(c.compaction.steps, 125);
   EXPECT_EQ(c.compaction.final_relative_density, 1.0);
   EXPECT_EQ(c.solver.force_tolerance, 1e-9);
@@ -403,13 +408,25 @@ TEST(ConfigRead, DesignExampleGivesItsValues) {
 
 TEST(ConfigRead, AbsentSectionsTakeTheDocumentedDefaults) {
   const SimulationConfig c = parse_config(config(), "/base", "config.json");
-  EXPECT_EQ(c.law.type, LawType::hertz);
-  EXPECT_EQ(c.law.nonlocal.tolerance, NonlocalOptions{}.tolerance);
+  EXPECT_EQ(c.law.type, "hertz");
+  EXPECT_TRUE(c.law.settings.empty());
   EXPECT_EQ(c.compaction.steps, CompactionOptions{}.steps);
   EXPECT_EQ(c.compaction.schedule, Schedule::displacement);
   EXPECT_EQ(c.solver.max_iterations, EquilibriumOptions{}.max_iterations);
   EXPECT_EQ(c.bed.seed, BedConfig{}.seed);
   EXPECT_EQ(c.output.every, 1);
+}
+
+TEST(ConfigRead, LawKeysAreKeptAsWrittenForTheLawToRead) {
+  const SimulationConfig c = parse_config(
+      config(kParticles, kDie,
+             R"("law": {"type": "spring", "stiffness": 2.0, "steps": 3, "on": true, "s": "x"})"),
+      "/base", "config.json");
+  EXPECT_EQ(c.law.type, "spring");
+  const std::vector<LawSetting> expected{
+      {"on", true}, {"s", std::string("x")}, {"steps", std::int64_t{3}}, {"stiffness", 2.0}};
+  EXPECT_EQ(c.law.settings, expected);  // sorted by key
+  EXPECT_EQ(c.law.where, "config.json: law");
 }
 
 TEST(ConfigRead, IntegerLiteralIsFineForAFloatField) {
@@ -509,15 +526,7 @@ void expect_same_config(const SimulationConfig& a, const SimulationConfig& b) {
   EXPECT_EQ(a.bed.z_upper, b.bed.z_upper);
   EXPECT_EQ(a.bed.dump_step, b.bed.dump_step);
   EXPECT_EQ(a.law.type, b.law.type);
-  const NonlocalOptions& na = a.law.nonlocal;
-  const NonlocalOptions& nb = b.law.nonlocal;
-  EXPECT_EQ(na.tolerance, nb.tolerance);
-  EXPECT_EQ(na.max_iterations, nb.max_iterations);
-  EXPECT_EQ(na.anderson_depth, nb.anderson_depth);
-  EXPECT_EQ(na.relaxation, nb.relaxation);
-  EXPECT_EQ(na.near_gap, nb.near_gap);
-  EXPECT_EQ(na.min_half_angle_sine, nb.min_half_angle_sine);
-  EXPECT_EQ(na.divergence_radii, nb.divergence_radii);
+  EXPECT_EQ(a.law.settings, b.law.settings);
   EXPECT_EQ(a.compaction.steps, b.compaction.steps);
   EXPECT_EQ(a.compaction.final_relative_density, b.compaction.final_relative_density);
   EXPECT_EQ(a.compaction.schedule, b.compaction.schedule);
@@ -613,10 +622,11 @@ TEST(ConfigRoundTrip, DumpStepSurvivesAndIsAbsentByDefault) {
 
 TEST(ConfigRoundTrip, ResolvedConfigListsEveryDefault) {
   const std::string json = config_to_json(parse_config(config(), "/base", "config.json"));
-  for (const char* key : {"\"count\"", "\"radius\"", "\"fraction\"", "\"diameter\"", "\"seed\"",
-                          "\"type\"", "\"tolerance\"", "\"anderson_depth\"", "\"divergence_radii\"",
-                          "\"steps\"", "\"schedule\"", "\"max_bisections\"", "\"force_tolerance\"",
-                          "\"neighbour_skin\"", "\"threads\"", "\"every\"", "\"vtk\""}) {
+  // The law's keys are its own: the solver resolves them (tests/solver/law_config_test.cpp).
+  for (const char* key :
+       {"\"count\"", "\"radius\"", "\"fraction\"", "\"diameter\"", "\"seed\"", "\"type\"",
+        "\"steps\"", "\"schedule\"", "\"max_bisections\"", "\"force_tolerance\"",
+        "\"neighbour_skin\"", "\"threads\"", "\"every\"", "\"vtk\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " missing from\n" << json;
   }
   EXPECT_EQ(json.find("\"densities\""), std::string::npos) << "densities only with 'list'";

@@ -32,7 +32,8 @@ SimulationConfig small_config() {
 
 RunDirectory new_run(const std::filesystem::path& dir) {
   const SimulationConfig config = small_config();
-  return RunDirectory::create(dir, config, current_provenance(2, config.bed.seed));
+  return RunDirectory::create(dir, config, current_provenance(2, config.bed.seed),
+                              LawTraits{.nonlocal_term = true, .hertz_normal_force = true});
 }
 
 /// Commits frames for the given steps, with recognisable statistics.

@@ -379,7 +379,8 @@ TEST(VtkWriter, AppendAfterCommitListsEveryCommittedFrame) {
       "law": {"type": "nonlocal"}})",
                                                "/base", "small.json");
   RunDirectory run =
-      RunDirectory::create(dir / "run", config, current_provenance(1, config.bed.seed));
+      RunDirectory::create(dir / "run", config, current_provenance(1, config.bed.seed),
+                           LawTraits{.nonlocal_term = true, .hertz_normal_force = true});
   for (const int step : {0, 1, 2}) {
     const Frame frame = sample_frame(step, 5);
     run.commit_frame(frame, {});

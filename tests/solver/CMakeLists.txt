@@ -6,6 +6,7 @@ gcm_add_test(gcm_solver_tests
     equilibrium_test.cpp
     gmres_test.cpp
     kernels_test.cpp
+    law_config_test.cpp
     nonlocal_tangent_test.cpp
     polydisperse_deposition_test.cpp
     punch_schedule_test.cpp

@@ -16,6 +16,7 @@
 #include "gcm/solver/equilibrium.hpp"
 #include "gcm/solver/hertz.hpp"
 #include "gcm/solver/mechanics.hpp"
+#include "gcm/solver/nonlocal_options.hpp"
 
 namespace gcm::solver {
 namespace {
@@ -111,7 +112,7 @@ double cube_force(const ContactLaw& law, double nu, double g_over_r, bool* conve
   if (summary.converged) {
     for (double value : nonlocal) EXPECT_NEAR(value, nonlocal[0], 1e-12 * kRadius);
   }
-  return hertz_force(network.hertz[0], network.gap[0] + nonlocal[0]);
+  return hertz_force(network.coefficient[0], network.gap[0] + nonlocal[0]);
 }
 
 TEST(NonlocalLaw, SphereInACubeV6) {
@@ -228,7 +229,7 @@ TEST(NonlocalLaw, SolutionSatisfiesTheDefinitionTermByTerm) {
     double largest_overlap = 0.0;
     int coupled = 0;
     for (int c = 0; c < count; ++c) {
-      force[c] = hertz_force(network.hertz[c], network.gap[c] + state.nonlocal[c]);
+      force[c] = hertz_force(network.coefficient[c], network.gap[c] + state.nonlocal[c]);
       largest_overlap = std::max(largest_overlap, network.gap[c] + state.nonlocal[c]);
     }
     Compliance rows;
@@ -307,7 +308,7 @@ class LawContract : public ::testing::TestWithParam<ContactLawEntry> {};
 // V8: K = dF/dx at frozen gNL equals central differences of the net forces. Step
 // 1e-6 R: truncation error ~ h^2 F''' and round-off ~ eps F / h both near 1e-9 of K.
 TEST_P(LawContract, StiffnessMatchesFiniteDifferencesV8) {
-  const auto law = GetParam().make(NonlocalOptions{});
+  const auto law = GetParam().make(LawConfig{.type = std::string(GetParam().name)});
   const SmallCluster cluster = small_cluster();
   EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
   ASSERT_TRUE(evaluate_state(state, *law).converged);
@@ -343,7 +344,7 @@ TEST_P(LawContract, StiffnessMatchesFiniteDifferencesV8) {
 
 // Action = reaction: forces on particles plus forces on the walls sum to zero.
 TEST_P(LawContract, ActionEqualsReaction) {
-  const auto law = GetParam().make(NonlocalOptions{});
+  const auto law = GetParam().make(LawConfig{.type = std::string(GetParam().name)});
   const SmallCluster cluster = small_cluster();
   EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
   ASSERT_TRUE(evaluate_state(state, *law).converged);
@@ -362,7 +363,7 @@ TEST_P(LawContract, ActionEqualsReaction) {
 // over the particle's contacts: with the convex model each contact adds P' n n^T to
 // the particle's diagonal block of K, whose trace is then -sum P' (to round-off).
 TEST_P(LawContract, ParticleStiffnessIsTheTraceOfTheConvexDiagonalBlock) {
-  const auto law = GetParam().make(NonlocalOptions{});
+  const auto law = GetParam().make(LawConfig{.type = std::string(GetParam().name)});
   const SmallCluster cluster = small_cluster();
   EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
   ASSERT_TRUE(evaluate_state(state, *law).converged);
@@ -393,7 +394,7 @@ TEST_P(LawContract, ParticleStiffnessIsTheTraceOfTheConvexDiagonalBlock) {
 // their zero blocks are summed without a branch. Tolerance 1e-12 of the largest term:
 // the products differ from the assembled matrix only in summation order.
 TEST_P(LawContract, HessianProductMatchesTheAssembledStiffness) {
-  const auto law = GetParam().make(NonlocalOptions{});
+  const auto law = GetParam().make(LawConfig{.type = std::string(GetParam().name)});
   const SmallCluster cluster = small_cluster();
   EquilibriumState state(cluster.packing, cluster.die, *law, EquilibriumOptions{});
   ASSERT_TRUE(evaluate_state(state, *law).converged);
@@ -430,7 +431,7 @@ TEST_P(LawContract, HessianProductMatchesTheAssembledStiffness) {
 
 // Spheres apart from each other and from every wall carry no force.
 TEST_P(LawContract, NoForceWithoutOverlap) {
-  const auto law = GetParam().make(NonlocalOptions{});
+  const auto law = GetParam().make(LawConfig{.type = std::string(GetParam().name)});
   Eigen::Matrix3Xd x(3, 3);
   x.col(0) << 0, 0, 2 * kRadius;
   x.col(1) << 2.05 * kRadius, 0, 2 * kRadius;
@@ -444,7 +445,7 @@ TEST_P(LawContract, NoForceWithoutOverlap) {
 }
 
 // The harmonic surrogate the solver relaxes on below jamming (Potential::harmonic):
-// P = k delta with k = harmonic_stiffness, energy k delta^2 / 2, and its stiffness
+// P = k delta with k = the Hertz stiffness at 1e-3 R*, energy k delta^2 / 2, and its stiffness
 // blocks and forces are the derivatives of its energy (central differences, step
 // 1e-6 R: truncation and round-off near 1e-9, as in V8).
 TEST(HarmonicSurrogate, ForcesAndStiffnessAreDerivativesOfItsEnergy) {
@@ -458,7 +459,9 @@ TEST(HarmonicSurrogate, ForcesAndStiffnessAreDerivativesOfItsEnergy) {
   double energy = 0.0;
   for (int c = 0; c < state.network.size(); ++c) {
     const double delta = std::max(state.network.gap[c], 0.0);
-    const double k = harmonic_stiffness(state.network.hertz[c], state.network.reduced_radius[c]);
+    const double k = state.network.surrogate_stiffness[c];
+    EXPECT_EQ(
+        k, 1.5 * state.network.coefficient[c] * std::sqrt(1e-3 * state.network.reduced_radius[c]));
     EXPECT_DOUBLE_EQ(harmonic.force[c], k * delta);
     EXPECT_DOUBLE_EQ(harmonic.slope[c], delta > 0.0 ? k : 0.0);
     energy += 0.5 * k * delta * delta;

@@ -7,6 +7,8 @@
 //   runs.push_back(analyze_run(info, frame_count, [&](int k) { return load(k); }, options));
 //   fit_all_laws(runs, options);  // Hertz runs first; nonlocal runs hold their K_H, beta_H
 //
+// What a fit assumes about the law comes from RunInfo::traits, never from its name.
+//
 // Unconverged frames are analysed, flagged and excluded from every fit.
 #include <functional>
 #include <string>
@@ -16,6 +18,7 @@
 #include "gcm/analysis/jamming.hpp"
 #include "gcm/analysis/options.hpp"
 #include "gcm/core/frame.hpp"
+#include "gcm/core/law_traits.hpp"
 #include "gcm/core/material.hpp"
 #include "gcm/fitting/fit_result.hpp"
 
@@ -31,7 +34,8 @@ std::string to_string(RunRole role);
 /// What the caller knows about a run besides its frames (from its run.json).
 struct RunInfo {
   std::string path{};                 ///< as given on the command line
-  std::string law{};                  ///< "hertz" or "nonlocal"
+  std::string law{};                  ///< the contact law's name ("hertz", "nonlocal", ...)
+  LawTraits traits{};                 ///< what the fits may assume about the law (run.json)
   std::vector<Material> materials{};  ///< indexed by the frames' material indices
   std::string status{};               ///< "running", "complete" or "failed"
   std::string message{};              ///< why it failed
@@ -90,17 +94,22 @@ RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
                         const std::function<void(const FrameProgress&)>& progress = {});
 
 /// The laws of one run; `hertz_reference` (or nullptr) supplies K_H and beta_H for the
-/// pressure fits of a nonlocal run.
+/// pressure fits of a run with a nonlocal term (one power law without it).
 void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference, const AnalysisOptions& options);
 
-/// The Hertz run that should supply K_H, beta_H for `run`: among `runs`, a Hertz run with
-/// the same Poisson ratio (within 1e-9), preferring role hertz_reference; nullptr if none
-/// or if `run` is itself a Hertz run.
+/// The Hertz run that should supply K_H, beta_H for `run`: among `runs`, a Hertz run
+/// (LawTraits::is_hertz) with the same Poisson ratio (within 1e-9), preferring role
+/// hertz_reference; nullptr if none or if `run`'s law does not want one
+/// (LawTraits::wants_hertz_reference).
 const RunAnalysis* find_hertz_reference(const std::vector<RunAnalysis>& runs,
                                         const RunAnalysis& run);
 
-/// fit_laws for every run: Hertz runs first, then the others with find_hertz_reference.
+/// fit_laws for every run: those that want no Hertz reference first, then the others with
+/// find_hertz_reference.
 void fit_all_laws(std::vector<RunAnalysis>& runs, const AnalysisOptions& options);
+
+/// How the reports name a run's law: "Hertz" for Hertz theory, else the law's name.
+std::string law_title(const RunInfo& info);
 
 /// Up to `count` frame indices spread evenly over the jammed window (its ends included), or
 /// over the converged frames when nothing is jammed: the densities at which the report

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gcm/core/law_config.hpp"
 #include "gcm/core/material.hpp"
 #include "gcm/core/options.hpp"
 
@@ -103,15 +104,6 @@ struct BedConfig {
   std::optional<double> z_upper;  ///< file: upper punch, m; default highest sphere surface
   /// file, LAMMPS dumps: the TIMESTEP of the snapshot to import (>= 0); default the last
   std::optional<std::uint64_t> dump_step;
-};
-
-enum class LawType { hertz, nonlocal };
-std::string to_string(LawType law);
-LawType law_from_string(const std::string& name);
-
-struct LawConfig {
-  LawType type = LawType::hertz;
-  NonlocalOptions nonlocal;
 };
 
 struct OutputConfig {

@@ -33,8 +33,9 @@
 //               z_lower, z_upper (m) and dump_step (the TIMESTEP of the snapshot of a
 //               LAMMPS dump, an integer >= 0; default the last). Keys of the other method
 //               are refused.
-//   law         type "hertz" (default) or "nonlocal", and the NonlocalOptions fields
-//               directly in the law object (accepted for both types, used by nonlocal).
+//   law         type (a string, default "hertz") and the law's own keys, kept as written
+//               (gcm::LawConfig): scalars only here; the law named by type reads and
+//               validates them when the solver makes it (docs/design.md §2.1).
 //   compaction  steps, final_relative_density, schedule ("displacement", "density",
 //               "list"), densities (only with "list"), max_bisections.
 //   solver      the EquilibriumOptions fields.

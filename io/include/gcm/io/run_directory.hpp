@@ -6,8 +6,8 @@
 //   DIR/.lock                     flock held while a process writes the run (run_lock.hpp)
 //
 // Usage (gcm-simulate):
-//   auto run = gcm::io::RunDirectory::create(out, config, gcm::io::current_provenance(t, seed));
-//   for (each step) run.commit_frame(frame, {.iterations = ..., .seconds = ...});
+//   auto run = gcm::io::RunDirectory::create(out, config, gcm::io::current_provenance(t, seed),
+//   law->traits()); for (each step) run.commit_frame(frame, {.iterations = ..., .seconds = ...});
 //   run.set_status(gcm::io::RunStatus::complete);
 // and on --resume:
 //   auto [run, report] = gcm::io::RunDirectory::resume(out);
@@ -59,8 +59,9 @@ class RunDirectory {
   /// status "running" and no frames. Throws InputError when DIR already holds a run
   /// (run.json present or DIR/frames not empty: use resume); IoError when the lock is
   /// held by another process or the file system refuses.
+  /// `law_traits` are those of config.law.type (solver::ContactLaw::traits()).
   static RunDirectory create(const std::filesystem::path& dir, const SimulationConfig& config,
-                             const Provenance& provenance);
+                             const Provenance& provenance, const LawTraits& law_traits);
 
   /// Reopens a run for --resume: takes the lock, reads run.json, verifies the checksum of
   /// every listed frame in step order and keeps the records up to the last frame before

@@ -7,16 +7,21 @@
 //     "units": {"length": "m", "force": "N", "pressure": "Pa", "time": "s"},
 //     "materials": [{"index": 0, "young_modulus": 7e9, "poisson_ratio": 0.35}, ...],
 //     "config": { the resolved config, as written by config_to_json },
+//     "law_traits": {"nonlocal_term": false, "hertz_normal_force": true},
 //     "frames": [ FrameRecord as JSON, one per finished frame, by increasing step ] }
 //
 // "materials" repeats config.particles.materials for scripts: frame files store
-// material indices into it.
+// material indices into it. "law_traits" is what the analysis may assume about the law
+// (gcm/core/law_traits.hpp), recorded by gcm-simulate from the law itself, so that a run
+// of any law can be analysed without the solver; files written before it was recorded
+// read as the traits of their law, hertz or nonlocal.
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "gcm/core/config.hpp"
+#include "gcm/core/law_traits.hpp"
 #include "gcm/io/provenance.hpp"
 
 namespace gcm::io {
@@ -60,6 +65,7 @@ struct FrameRecord {
 
 struct RunManifest {
   SimulationConfig config{};  ///< resolved
+  LawTraits law_traits{};     ///< of config.law.type
   Provenance provenance{};
   std::vector<FrameRecord> frames{};  ///< by strictly increasing step
   RunStatus status = RunStatus::running;

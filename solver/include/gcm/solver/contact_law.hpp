@@ -1,15 +1,19 @@
 #pragma once
 // Contact laws behind one interface and one registration table (docs/design.md §2).
-// Every law gives the force P = n_H (g + gNL)_+^(3/2); a law decides the nonlocal
-// term gNL, which is many-body, so the interface works on the whole network.
+// A law gives the force P(g + gNL) of one contact (its NormalForce) and decides the
+// nonlocal term gNL, which is many-body, so the interface works on the whole network.
+// Each law reads its own keys of the config's law section (gcm/core/law_reader.hpp).
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "gcm/core/options.hpp"
+#include "gcm/core/law_config.hpp"
+#include "gcm/core/law_traits.hpp"
 #include "gcm/solver/contact_network.hpp"
+#include "gcm/solver/hertz_force.hpp"
+#include "gcm/solver/normal_force.hpp"
 
 namespace gcm::solver {
 
@@ -43,6 +47,15 @@ class ContactLaw {
   virtual double reach(double mean_radius) const = 0;
   /// True when gNL can be non-zero (the law's forces then depend on each other).
   virtual bool has_nonlocal_term() const { return true; }
+  /// P(g + gNL) of one contact; the network of a law must be built with it. Hertz's
+  /// unless a law says otherwise.
+  virtual const NormalForce& normal_force() const { return hertz_normal_force(); }
+  /// The law's keys of its config section with their values, defaults filled in, in the
+  /// order the law documents them: the resolved config (run.json) writes them back, and
+  /// the entry's make() reads them back to the same law.
+  virtual std::vector<LawSetting> settings() const { return {}; }
+  /// What the analysis may assume about the law (recorded in run.json).
+  LawTraits traits() const { return {has_nonlocal_term(), normal_force().is_hertz()}; }
   /// Solves gNL for every contact of `network` at its current kinematics.
   /// `nonlocal` has network.size() entries: the warm start on entry, the solution on exit.
   /// `tolerance` loosens the law's own convergence tolerance (the larger of the two is
@@ -60,17 +73,31 @@ class ContactLaw {
   }
 };
 
-/// One row of the registry: a name and a factory.
+/// One row of the registry: a name and a factory that reads the law's own keys of its
+/// config section (with gcm::LawReader, so that bad keys name their JSON path) and throws
+/// InputError for a bad one.
 struct ContactLawEntry {
   std::string_view name;
-  std::unique_ptr<ContactLaw> (*make)(const NonlocalOptions& options);
+  std::unique_ptr<ContactLaw> (*make)(const LawConfig& section);
 };
 
-/// Every registered law, in a fixed order.
+/// Every registered law: the built-in ones (contact_law.cpp), then those registered, in
+/// that order.
 std::span<const ContactLawEntry> contact_laws();
 
-/// The law called `name`; throws InputError listing the registered names otherwise.
-std::unique_ptr<ContactLaw> make_contact_law(std::string_view name,
-                                             const NonlocalOptions& options = {});
+/// Adds a law to the registry (a law outside the library: tests, a plugin). Call it
+/// before any other use of the registry, from one thread (main, say); the name must be
+/// new (std::invalid_argument otherwise).
+void register_contact_law(const ContactLawEntry& entry);
+
+/// The law of `section` (section.type), its keys read by the law; throws InputError naming
+/// section.where for an unknown law (listing the registered names) or a bad key.
+std::unique_ptr<ContactLaw> make_contact_law(const LawConfig& section);
+/// The law called `name` with every default.
+std::unique_ptr<ContactLaw> make_contact_law(std::string_view name);
+
+/// `section` with the law's settings, every default filled in: what run.json records and
+/// what a --resume compares. Throws as make_contact_law.
+LawConfig resolved(const LawConfig& section);
 
 }  // namespace gcm::solver

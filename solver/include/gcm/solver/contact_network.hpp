@@ -6,6 +6,8 @@
 #include "gcm/core/die.hpp"
 #include "gcm/core/material.hpp"
 #include "gcm/core/packing.hpp"
+#include "gcm/solver/hertz_force.hpp"
+#include "gcm/solver/normal_force.hpp"
 
 namespace gcm::solver {
 
@@ -22,8 +24,10 @@ namespace gcm::solver {
 class ContactNetwork {
  public:
   /// reach: largest gap (m) at which a contact is a candidate (0 for Hertz, h R for
-  /// nonlocal); skin: extra distance (m) before a rebuild is needed.
-  ContactNetwork(const Packing& packing, double reach, double skin);
+  /// nonlocal); skin: extra distance (m) before a rebuild is needed; force: the law's
+  /// normal force (ContactLaw::normal_force()), which must outlive the network.
+  ContactNetwork(const Packing& packing, double reach, double skin,
+                 const NormalForce& force = hertz_normal_force());
 
   /// Finds the candidates at `positions` and `die` (O(N) with a cell grid). When
   /// `carried` is given, it holds one value per old contact and is rewritten to hold
@@ -31,7 +35,7 @@ class ContactNetwork {
   /// (used to warm-start gNL).
   void rebuild(const Eigen::Matrix3Xd& positions, const Die& die,
                std::vector<double>* carried = nullptr);
-  /// Recomputes the constant data (n_H, R*, incidence) of the contact list in `first`
+  /// Recomputes the constant data (coefficients, R*, incidence) of the contact list in `first`
   /// and `second` (sorted by first, then second). rebuild() calls it; tests and custom
   /// geometries may fill `first`/`second` by hand, call it, then set the kinematics.
   void set_topology();
@@ -41,6 +45,8 @@ class ContactNetwork {
   void update(const Eigen::Matrix3Xd& positions, const Die& die);
 
   int size() const { return static_cast<int>(first.size()); }
+  /// The normal force P(delta) of the contacts (the law's).
+  const NormalForce& normal_force() const { return *force_; }
   int particle_count() const { return static_cast<int>(radius.size()); }
   /// The contacts of particle p, as indices into the contact arrays.
   std::span<const int> contacts_of(int p) const {
@@ -59,8 +65,11 @@ class ContactNetwork {
   // Per contact, set by rebuild (constant between rebuilds).
   std::vector<int> first;              ///< particle i
   std::vector<int> second;             ///< particle j > i, or a wall id < 0
-  std::vector<double> hertz;           ///< n_H, N/m^1.5
+  std::vector<double> coefficient;     ///< the normal force's k (Hertz: n_H, N/m^1.5)
   std::vector<double> reduced_radius;  ///< R*, m (walls: R_i)
+  /// Stiffness of the harmonic surrogate (mechanics.hpp, Potential::harmonic), N/m: the
+  /// law's dP/d(delta) at the overlap 1e-3 R*, a typical overlap of a jammed packing.
+  std::vector<double> surrogate_stiffness;
 
   // Per contact, set by update.
   std::vector<Eigen::Vector3d> normal;  ///< unit, along the force on `first`
@@ -81,6 +90,7 @@ class ContactNetwork {
   std::vector<int> incidence_partner;
 
  private:
+  const NormalForce* force_;
   double reach_;
   double skin_;
   Eigen::Matrix3Xd built_positions_;

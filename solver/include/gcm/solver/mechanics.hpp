@@ -13,11 +13,12 @@ namespace gcm::solver {
 /// current kinematics and given gNL (held fixed: the paper's "frozen" stiffness).
 ///
 /// The stiffness is kept as one symmetric 3x3 block B_c per contact, the Hessian of
-/// the contact energy (2/5) n_H (g + gNL)_+^(5/2) with respect to x_i:
+/// the contact energy (Hertz: (2/5) n_H (g + gNL)_+^(5/2)) with respect to x_i:
 ///   pair:        B = P' n n^T - (P/r)(I - n n^T)      (H_ii = H_jj = B, H_ij = -B)
 ///   punch:       B = P' e_z e_z^T
 ///   die wall:    B = P' e e^T + (P/r_i)(I_xy - e e^T)   (the normal turns with the particle)
-/// with P' = (3/2) n_H delta^(1/2). The force Jacobian of docs/physics.md §4.1 is K = dF/dx = -H.
+/// with P' = dP/d(delta) (Hertz: (3/2) n_H delta^(1/2)). The force Jacobian of docs/physics.md §4.1
+/// is K = dF/dx = -H.
 ///
 /// The pair's geometric term -(P/r)(I - n n^T) makes H indefinite (a compressed chain
 /// buckles); it is smaller than the normal term by delta/r. `Stiffness::exact` keeps
@@ -29,19 +30,13 @@ namespace gcm::solver {
 /// packing, and Newton converges quadratically only with it.
 enum class Stiffness { none, exact, convex, backbone };
 
-/// The contact energy. `hertz` is the law's, (2/5) n_H delta^(5/2). `harmonic`,
-/// (1/2) k delta^2 with k = harmonic_stiffness, is a surrogate the solver relaxes (FIRE)
-/// to remove overlaps below jamming, where a packing without overlaps is the Hertz
-/// equilibrium too: its stiffness does not vanish at contact, so the overlaps go faster
-/// than on the Hertz energy.
+/// The contact energy. `hertz` is the law's (its NormalForce; for Hertz (2/5) n_H
+/// delta^(5/2)). `harmonic`, (1/2) k delta^2 with k = the network's surrogate_stiffness,
+/// is a surrogate the solver relaxes (FIRE) to remove overlaps below jamming, where a
+/// packing without overlaps is the law's equilibrium too: its stiffness does not vanish at
+/// contact, so the overlaps go faster than on the law's energy. Only the relative size of
+/// k between contacts matters to the solver.
 enum class Potential { hertz, harmonic };
-
-/// Stiffness of the harmonic surrogate: the Hertz stiffness dP/d(delta) at the overlap
-/// 1e-3 R* (a typical overlap of a jammed packing), N/m. Only its relative size
-/// between contacts matters to the solver.
-inline double harmonic_stiffness(double hertz_coefficient, double reduced_radius) {
-  return 1.5 * hertz_coefficient * std::sqrt(1e-3 * reduced_radius);
-}
 
 struct Mechanics {
   std::vector<double> force;           ///< P per contact, N

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "gcm/solver/contact_law.hpp"
+#include "gcm/solver/nonlocal_options.hpp"
 
 namespace gcm::solver {
 
@@ -18,10 +19,13 @@ namespace gcm::solver {
 /// iteration. The law keeps its work arrays from one solve to the next (a FIRE
 /// relaxation solves every few iterations, and allocating the coupling every time cost a
 /// sixth of a 40,000-sphere step in page faults), so one law object must not solve two
-/// networks at the same time.
+/// networks at the same time. Its config keys are the NonlocalOptions fields, by name.
 class NonlocalLaw final : public ContactLaw {
  public:
   explicit NonlocalLaw(const NonlocalOptions& options) : options_(options) {}
+  /// The registry's factory: reads and validates the NonlocalOptions keys of `section`.
+  static std::unique_ptr<ContactLaw> make(const LawConfig& section);
+  std::vector<LawSetting> settings() const override;
   std::string_view name() const override { return "nonlocal"; }
   double reach(double mean_radius) const override { return options_.near_gap * mean_radius; }
   NonlocalSummary solve_nonlocal(const ContactNetwork& network, std::vector<double>& nonlocal,
