@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -141,6 +142,20 @@ LawTraits read_law_traits(const ObjectReader& top, const LawConfig& law) {
   reader.read_required("nonlocal_term", traits.nonlocal_term);
   reader.read_required("hertz_normal_force", traits.hertz_normal_force);
   return traits;
+}
+
+// Before the law registry (run.json without law_traits) every resolved Hertz config
+// also listed the nonlocal fixed point's defaults, which Hertz never used and now
+// refuses: dropped, so that such runs still resume and replay.
+void drop_pre_registry_hertz_keys(LawConfig& law) {
+  if (law.type != "hertz") return;
+  constexpr std::string_view kNonlocalKeys[] = {
+      "tolerance", "max_iterations",      "anderson_depth",  "relaxation",
+      "near_gap",  "min_half_angle_sine", "divergence_radii"};
+  std::erase_if(law.settings, [&](const LawSetting& setting) {
+    return std::find(std::begin(kNonlocalKeys), std::end(kNonlocalKeys), setting.key) !=
+           std::end(kNonlocalKeys);
+  });
 }
 
 Provenance read_provenance(const Json& value, const JsonPath& where) {
@@ -302,6 +317,7 @@ RunManifest parse_run(std::string_view json_text, const std::string& source) {
                           manifest.config.bed.seed));
   }
   manifest.law_traits = read_law_traits(reader, manifest.config.law);
+  if (reader.find("law_traits") == nullptr) drop_pre_registry_hertz_keys(manifest.config.law);
   check_units(reader.require("units"), reader.path_of("units"));
   check_materials(reader.require("materials"), reader.path_of("materials"), manifest.config);
 

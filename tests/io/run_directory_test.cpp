@@ -278,6 +278,24 @@ TEST(RunManifest, MalformedOrMismatchedRunJsonIsAnInputError) {
   EXPECT_EQ(old.frames[1].beyond_reach_contacts, 0);
   EXPECT_EQ(old.frames[1].deepest_closed_gap, 0.0);
   EXPECT_EQ(old.frames[1].clamped_angles, 0);
+  // A Hertz run.json written before the law registry (no law_traits) listed the nonlocal
+  // fixed point's defaults, which Hertz now refuses: they are dropped on reading, so the
+  // run still resumes; a key Hertz never had is still an error.
+  std::string pre_registry = replaced(good, "\"type\": \"nonlocal\"",
+                                      "\"type\": \"hertz\", \"near_gap\": 0.2, "
+                                      "\"tolerance\": 1e-12");
+  const auto traits = pre_registry.find("\"law_traits\": {");
+  ASSERT_NE(traits, std::string::npos);
+  pre_registry.erase(traits, pre_registry.find("},", traits) + 2 - traits);
+  ASSERT_EQ(run_json_error(pre_registry), "");
+  const RunManifest pre = parse_run(pre_registry, "run.json");
+  EXPECT_EQ(pre.config.law.type, "hertz");
+  EXPECT_TRUE(pre.config.law.settings.empty());
+  EXPECT_FALSE(pre.law_traits.nonlocal_term);
+  const RunManifest current = parse_run(
+      replaced(good, "\"type\": \"nonlocal\"", "\"type\": \"nonlocal\", \"near_gap\": 0.2"),
+      "run.json");
+  EXPECT_EQ(current.config.law.settings.size(), 1u);  // a nonlocal law keeps its keys
   // Machine-written: keys a later gcm adds outside the config are not errors.
   EXPECT_EQ(run_json_error(replaced(good, "\"status\"", "\"host\": \"node7\", \"status\"")), "");
   EXPECT_THROW(read_run(scratch / "absent"), InputError);
