@@ -38,16 +38,9 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for n in "$@"; do
   for name in "${configs[@]}"; do
     run="$runs/$name-$n"
-    python3 - "data/configs/paper-$name.json" "$run.json" "$n" <<'PY'
-import json, sys
-source, target, spheres = sys.argv[1], sys.argv[2], int(sys.argv[3])
-config = json.load(open(source))
-config["die"]["diameter"] *= (spheres / config["particles"]["count"]) ** (1 / 3)
-config["particles"]["count"] = spheres
-# The set stays the same whatever the default strategy becomes.
-config.setdefault("solver", {})["strategy"] = "fire_newton"
-json.dump(config, open(target, "w"), indent=1)
-PY
+    # The set stays the same whatever the default strategy becomes.
+    python3 scripts/scaled-config.py "data/configs/paper-$name.json" "$run.json" "$n" \
+      solver.strategy=fire_newton
     status=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" \
       "$run/run.json" 2>/dev/null || echo none)
     if [[ $status != complete ]]; then

@@ -132,16 +132,8 @@ for law_nu in hertz-nu035 hertz-nu045 nonlocal-nu035 nonlocal-nu045; do
   if ((spheres != 40000 && simulate)); then
     mkdir -p "$configs"
     # The die as bench/macro.sh scales it, so that its runs resume here.
-    "$python" - "$root/data/configs/paper-$name.json" "$configs/paper-$name.json" "$spheres" <<'PY' || exit 2
-import json, sys
-source, target, spheres = sys.argv[1], sys.argv[2], int(sys.argv[3])
-config = json.load(open(source))
-config["die"]["diameter"] *= (spheres / config["particles"]["count"]) ** (1 / 3)
-config["particles"]["count"] = spheres
-with open(target, "w") as out:
-    json.dump(config, out, indent=1)
-    out.write("\n")
-PY
+    "$python" "$root/scripts/scaled-config.py" "$root/data/configs/paper-$name.json" \
+      "$configs/paper-$name.json" "$spheres" || exit 2
   fi
 done
 

@@ -30,18 +30,8 @@ criteria=("1e-9 1e-12" "1e-9 1e-10" "1e-6 1e-9" "1e-4 1e-7" "1e-2 1e-6")
 for criterion in "${criteria[@]}"; do
   read -r tolerance floor <<< "$criterion"
   run="$runs/hertz-$spheres-tol$tolerance-floor$floor"
-  python3 - data/configs/paper-hertz-nu035.json "$run.json" "$spheres" "$tolerance" "$floor" <<'PY'
-import json, sys
-source, target, spheres, tolerance, floor = sys.argv[1:6]
-spheres = int(spheres)
-config = json.load(open(source))
-config["die"]["diameter"] *= (spheres / config["particles"]["count"]) ** (1 / 3)
-config["particles"]["count"] = spheres
-solver = config.setdefault("solver", {})
-solver["force_tolerance"] = float(tolerance)
-solver["absolute_force_floor"] = float(floor)
-json.dump(config, open(target, "w"), indent=1)
-PY
+  python3 scripts/scaled-config.py data/configs/paper-hertz-nu035.json "$run.json" "$spheres" \
+    "solver.force_tolerance=$tolerance" "solver.absolute_force_floor=$floor"
   status=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" \
     "$run/run.json" 2>/dev/null || echo none)
   if [[ $status != complete ]]; then
