@@ -146,6 +146,42 @@ std::string law_key(const LawConfig& law, std::string_view key) {
 
 /// Marks the run failed with `reason` as far as the file system allows: "" when run.json
 /// now says so, otherwise why it could not be rewritten (a full disk, say).
+// Warnings of the steps that reach the nonlocal law's validated limits.
+void warn_about_law_limits(int step, const solver::StepReport& report, const LawConfig& law,
+                           double mean_radius, Progress& progress) {
+  // docs/physics.md §3.4 ("which pairs"): a pair that becomes active at the cut-off must be
+  // reported; its force depends on the neighbour skin.
+  if (report.reach.beyond_reach > 0) {
+    progress.message(fmt::format(
+        "warning: step {}: {} active contacts have gaps beyond the nonlocal reach "
+        "(law.near_gap = {} R; deepest closed gap {:.3g} R): their forces depend on the "
+        "neighbour skin; rerun with a larger law.near_gap",
+        step, report.reach.beyond_reach, law_key(law, "near_gap"),
+        report.reach.deepest_gap / mean_radius));
+  }
+  if (report.clamped_angles > 0) {
+    progress.message(fmt::format(
+        "warning: step {}: {} nonlocal compliance entries (two per pair of contacts) have "
+        "sin(theta/2) below "
+        "law.min_half_angle_sine = {} and were clamped (contacts nearly on top of each "
+        "other: deformations beyond the law's validated range)",
+        step, report.clamped_angles, law_key(law, "min_half_angle_sine")));
+  }
+}
+
+// What run.json records of a step's solve.
+io::FrameStatistics frame_statistics(const solver::StepReport& report) {
+  const solver::EquilibriumSummary& equilibrium = report.equilibrium;
+  return io::FrameStatistics{.iterations = equilibrium.iterations,
+                             .nonlocal_iterations = equilibrium.nonlocal_iterations,
+                             .linear_iterations = equilibrium.linear_iterations,
+                             .relaxation_iterations = equilibrium.relaxation_iterations,
+                             .beyond_reach_contacts = report.reach.beyond_reach,
+                             .deepest_closed_gap = report.reach.deepest_gap,
+                             .clamped_angles = report.clamped_angles,
+                             .seconds = report.seconds};
+}
+
 std::string mark_failed(io::RunDirectory& run, const std::string& reason) {
   try {
     run.set_status(io::RunStatus::failed, reason);
@@ -287,35 +323,9 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
         progress.message(reason);
         return 1;
       }
-      // docs/physics.md §3.4 ("which pairs"): a pair that becomes active at the cut-off must be
-      // reported; its force depends on the neighbour skin.
-      if (report.reach.beyond_reach > 0) {
-        progress.message(fmt::format(
-            "warning: step {}: {} active contacts have gaps beyond the nonlocal reach "
-            "(law.near_gap = {} R; deepest closed gap {:.3g} R): their forces depend on the "
-            "neighbour skin; rerun with a larger law.near_gap",
-            step, report.reach.beyond_reach, law_key(config.law, "near_gap"),
-            report.reach.deepest_gap / packing.radii.mean()));
-      }
-      if (report.clamped_angles > 0) {
-        progress.message(fmt::format(
-            "warning: step {}: {} nonlocal compliance entries (two per pair of contacts) have "
-            "sin(theta/2) below "
-            "law.min_half_angle_sine = {} and were clamped (contacts nearly on top of each "
-            "other: deformations beyond the law's validated range)",
-            step, report.clamped_angles, law_key(config.law, "min_half_angle_sine")));
-      }
+      warn_about_law_limits(step, report, config.law, packing.radii.mean(), progress);
       if (step % config.output.every == 0 || step == steps) {
-        record_frame(*run, next,
-                     io::FrameStatistics{.iterations = equilibrium.iterations,
-                                         .nonlocal_iterations = equilibrium.nonlocal_iterations,
-                                         .linear_iterations = equilibrium.linear_iterations,
-                                         .relaxation_iterations = equilibrium.relaxation_iterations,
-                                         .beyond_reach_contacts = report.reach.beyond_reach,
-                                         .deepest_closed_gap = report.reach.deepest_gap,
-                                         .clamped_angles = report.clamped_angles,
-                                         .seconds = report.seconds},
-                     vtk, materials);
+        record_frame(*run, next, frame_statistics(report), vtk, materials);
       }
       progress.step(StepProgress{.step = step,
                                  .steps = steps,
