@@ -6,7 +6,9 @@
 #
 # Writes Markdown (stdout, or FILE, replaced atomically):
 #   * every row of the paper's coordination and pressure tables: the paper's value and 95 %
-#     half-width beside gcm's (from the report's fits), the difference, and the difference
+#     half-width beside gcm's (from the report's fits; where the run is one of an ensemble
+#     over bed seeds, the ensemble mean and the 95 % prediction half-width of one
+#     realisation), the difference, and the difference
 #     in units of the combined half-widths, z = (gcm - paper) / sqrt(a^2 + b^2); |z| > 2 is
 #     flagged. Runs are matched to the paper's rows by the report's law and poisson_ratio,
 #     never by name; a missing run, fit or parameter is listed as missing.
@@ -115,6 +117,11 @@ def validate_report(report, source):
         need(run, "fits", where, "object", source)
         for j, frame in enumerate(need(run, "frames", where, "array", source)):
             need(frame, "relative_density", f"{where}.frames[{j}]", "number", source)
+    # Reports before the ensembles were added have none; the key is optional.
+    for i, ensemble in enumerate(report.get("ensembles", [])):
+        where = f"ensembles[{i}]"
+        need(ensemble, "runs", where, "array", source)
+        need(ensemble, "parameters", where, "object", source)
 
 
 def validate_tables(tables, source):
@@ -221,6 +228,29 @@ def law_label(law, nu):
 
 def run_name(run):
     return run["path"]
+
+
+def ensemble_of(report, run):
+    """The ensemble (realisations over bed seeds) that `run` belongs to, or None."""
+    for ensemble in report.get("ensembles", []):
+        if run["path"] in ensemble["runs"]:
+            return ensemble
+    return None
+
+
+def ensemble_spread(ensemble, fit_name, name):
+    """(mean, 95 % prediction half-width of one realisation, n, median fit half-width) of a
+    parameter over the realisations, or None when fewer than two realisations gave it."""
+    spread = ensemble["parameters"].get(fit_name, {}).get(name)
+    if not isinstance(spread, dict) or spread.get("realisations", 0) < 2:
+        return None
+    interval = spread.get("prediction_ci95")
+    if not (isinstance(interval, list) and len(interval) == 2 and is_number(interval[0])
+            and is_number(interval[1]) and is_number(spread.get("mean"))):
+        return None
+    fit_hw = spread.get("fit_ci95_half_width")
+    return (spread["mean"], (interval[1] - interval[0]) / 2, spread["realisations"],
+            fit_hw if is_number(fit_hw) else None)
 
 
 def half_width(par):
@@ -354,6 +384,7 @@ def compare_tables(report, tables):
         out += [f"### {tab['title']}", "", f"Source: {tab['source']}", ""]
         rows, flagged, missing, compared, total = [], [], [], 0, 0
         notes = []
+        ensembles_used = False
         for row in tab["rows"]:
             system = row["system"]
             nu = system["poisson_ratio"]
@@ -383,6 +414,18 @@ def compare_tables(report, tables):
                     value *= scale
                     gcm_hw = 0.0
                     gcm_text = f"{fmt(value)} (formula)"
+                elif ensemble_of(report, run) and ensemble_spread(ensemble_of(report, run),
+                                                                  par["fit"], name):
+                    # The paper's run is one realisation: gcm's side is the ensemble mean and
+                    # the 95 % prediction interval of one realisation, which holds the path.
+                    ensemble = ensemble_of(report, run)
+                    mean, hw, n, fit_hw = ensemble_spread(ensemble, par["fit"], name)
+                    value, gcm_hw = mean * scale, hw * scale
+                    run_cell = f"ensemble of {n} ({', '.join(ensemble['runs'])})"
+                    fit_text = "" if fit_hw is None else f"; one fit ± {fmt(fit_hw * scale, 2)}"
+                    gcm_text = (f"{fmt(value)} ± {fmt(gcm_hw, 2)} (one realisation of {n}"
+                                f"{fit_text})")
+                    ensembles_used = True
                 else:
                     rpar, why = fit_parameter(run, par["fit"], name)
                     if rpar is None:
@@ -436,6 +479,12 @@ def compare_tables(report, tables):
             out += ["", "E/(2 pi (1-nu^2)) is a formula on both sides (the report's "
                     "hertz_stiffness_estimate); the paper prints 1269 for 1269.6 (truncated) "
                     "and 1397 for 1396.97: no z."]
+        if ensembles_used:
+            out += ["", "Where the report has realisations of a protocol over bed seeds "
+                    "(report.json `ensembles`), gcm's value is their mean and its half-width the "
+                    "95 % prediction interval of one realisation, t s sqrt(1 + 1/n): the paper's "
+                    "run is one realisation, and the spread over seeds holds the path that one "
+                    "fit's interval does not."]
         for note in notes:
             out += ["", "Note: " + note + "."]
         out.append("")

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "gcm/analysis/ensemble.hpp"
 #include "gcm/analysis/report.hpp"
 
 namespace gcm::analysis {
@@ -210,6 +211,35 @@ Json run_json(const RunAnalysis& run) {
   return j;
 }
 
+Json interval(double centre, double half_width) {
+  return Json::array({number(centre - half_width), number(centre + half_width)});
+}
+
+Json ensemble_json(const Ensemble& ensemble, const std::vector<RunAnalysis>& runs) {
+  Json j;
+  Json paths = Json::array();
+  for (int k : ensemble.runs) paths.push_back(runs[static_cast<std::size_t>(k)].info.path);
+  j["label"] = run_label(runs[static_cast<std::size_t>(ensemble.runs[0])]);
+  j["runs"] = paths;
+  j["seeds"] = ensemble.seeds;
+  Json fits = Json::object();
+  for (const ParameterSpread& p : ensemble.parameters) {
+    Json e;
+    e["realisations"] = p.realisations;
+    e["held"] = p.held;
+    e["mean"] = number(p.mean);
+    e["std_dev"] = number(p.std_dev);
+    e["min"] = number(p.min);
+    e["max"] = number(p.max);
+    e["mean_ci95"] = interval(p.mean, p.mean_half_width);
+    e["prediction_ci95"] = interval(p.mean, p.prediction_half_width);
+    e["fit_ci95_half_width"] = number(p.fit_half_width);
+    fits[p.fit][p.name] = e;
+  }
+  j["parameters"] = fits;
+  return j;
+}
+
 }  // namespace
 
 std::string report_json(const Report& report) {
@@ -237,6 +267,9 @@ std::string report_json(const Report& report) {
   Json runs = Json::array();
   for (const RunAnalysis& run : report.runs) runs.push_back(run_json(run));
   j["runs"] = runs;
+  // Absent when there are none, as in reports written before ensembles existed.
+  const std::vector<Ensemble> ensembles = find_ensembles(report.runs);
+  for (const Ensemble& e : ensembles) j["ensembles"].push_back(ensemble_json(e, report.runs));
   return j.dump(1) + "\n";
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "gcm/analysis/ensemble.hpp"
 #include "gcm/analysis/report.hpp"
 
 namespace gcm::analysis {
@@ -116,6 +117,47 @@ std::string run_label(const RunAnalysis& run) {
   return fmt::format("{}, nu = {:.4g}", law, run.poisson_ratio);
 }
 
+// Pressures are tabulated in MPa, like the paper; every other parameter in its own unit.
+double table_scale(const std::string& name) {
+  return name.rfind("K_", 0) == 0 ? kMegapascal : 1.0;
+}
+
+// The realisations of each ensemble: mean, spread and the fit's own interval side by side.
+std::string ensembles_markdown(const Report& report) {
+  const std::vector<Ensemble> ensembles = find_ensembles(report.runs);
+  if (ensembles.empty()) return {};
+  std::string out = fmt::format(
+      "\n## Realisations: the spread over bed seeds beside the fit's interval\n\n"
+      "Runs whose configs differ only in the bed's seed. s: the sample standard deviation over "
+      "the realisations; mean ± t s / sqrt(n) (95 %); one realisation: ± t s sqrt(1 + 1/n), the "
+      "95 % prediction interval a single run is compared with; fit: the median over the runs of "
+      "the fit's own 95 % half-width. K_H and K_NL in MPa.\n");
+  for (const Ensemble& e : ensembles) {
+    std::string seeds;
+    for (std::uint64_t seed : e.seeds)
+      seeds += fmt::format("{}{}", seeds.empty() ? "" : ", ", seed);
+    out += fmt::format("\n### {} ({} runs, seeds {})\n\n",
+                       run_label(report.runs[static_cast<std::size_t>(e.runs[0])]), e.runs.size(),
+                       seeds);
+    out +=
+        "| Fit | Parameter | n | mean | s | mean ± (95 %) | one realisation ± (95 %) | fit ± (95 "
+        "%, median) | s / fit half-width |\n";
+    out += "|---|---|---|---|---|---|---|---|---|\n";
+    for (const ParameterSpread& p : e.parameters) {
+      const double scale = table_scale(p.name);
+      const auto number = [](double v) {
+        return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("---");
+      };
+      out += fmt::format("| {} | {} | {}{} | {} | {} | {} | {} | {} | {} |\n", p.fit, p.name,
+                         p.realisations, p.held > 0 ? fmt::format(" ({} held)", p.held) : "",
+                         number(p.mean / scale), number(p.std_dev / scale),
+                         number(p.mean_half_width / scale), number(p.prediction_half_width / scale),
+                         number(p.fit_half_width / scale), number(p.std_dev / p.fit_half_width));
+    }
+  }
+  return out;
+}
+
 std::string tables_markdown(const Report& report) {
   std::string out;
   std::vector<std::string> notes;
@@ -188,6 +230,8 @@ std::string tables_markdown(const Report& report) {
       out += " |\n";
     }
   }
+
+  out += ensembles_markdown(report);
 
   out += "\n## Runs\n\n";
   out +=

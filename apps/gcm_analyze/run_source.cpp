@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "gcm/core/error.hpp"
+#include "gcm/io/config_io.hpp"
 #include "gcm/io/frame_io.hpp"
 
 namespace gcm::apps {
@@ -15,6 +16,16 @@ namespace {
 // printed fewer digits.
 bool same(double a, double b) {
   return a == b || std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
+}
+
+// The config without what makes one realisation of it (the bed's seed) and without what
+// does not change the frames (the output section): runs with equal protocols are
+// realisations of one ensemble. Imported beds are no realisations of a seeded protocol.
+std::string protocol_of(SimulationConfig config) {
+  if (config.bed.method != BedMethod::ballistic) return {};
+  config.bed.seed = 0;
+  config.output = OutputConfig{};
+  return io::config_to_json(config);
 }
 
 }  // namespace
@@ -32,6 +43,8 @@ RunSource open_run(const std::filesystem::path& dir, analysis::RunRole role) {
   source.info.status = io::to_string(source.manifest.status);
   source.info.message = source.manifest.message;
   source.info.role = role;
+  source.info.protocol = protocol_of(source.manifest.config);
+  source.info.bed_seed = source.manifest.config.bed.seed;
   return source;
 }
 

@@ -4,6 +4,7 @@ gcm_add_test(gcm_analysis_tests
     bond_order_test.cpp
     coordination_test.cpp
     distribution_fit_test.cpp
+    ensemble_test.cpp
     laws_test.cpp
     pressure_network_test.cpp
     report_test.cpp

@@ -52,20 +52,20 @@ class Scratch {
   fs::path path_;
 };
 
-fs::path write_run(const fs::path& dir, const std::string& law = "hertz") {
+fs::path write_run(const fs::path& dir, const std::string& law = "hertz", int seed = 3) {
   const std::string config =
       fmt::format(R"({{
       "particles": {{"count": {}, "radius": 1.25e-4,
                     "materials": [{{"young_modulus": 7e9, "poisson_ratio": 0.35}}]}},
       "die": {{"diameter": {}}},
-      "bed": {{"method": "ballistic", "seed": 3}},
+      "bed": {{"method": "ballistic", "seed": {}}},
       "law": {{"type": "{}"}}}})",
-                  kBed.particles(), 2.0 * kBed.die_radius_radii * kBed.radius, law);
+                  kBed.particles(), 2.0 * kBed.die_radius_radii * kBed.radius, seed, law);
   const SimulationConfig parsed = io::parse_config(config, dir.parent_path(), "test.json");
   analysis::testing::LatticeBed bed = kBed;
   bed.law = law;
   io::RunDirectory run =
-      io::RunDirectory::create(dir, parsed, io::current_provenance(1, 3), bed.traits());
+      io::RunDirectory::create(dir, parsed, io::current_provenance(1, seed), bed.traits());
   for (std::size_t k = 0; k < kDensities.size(); ++k) {
     const int step = static_cast<int>(k);
     run.commit_frame(
@@ -231,6 +231,27 @@ TEST(AnalyzeApp, ReportAgreesWithAnIndependentRecomputation) {
   for (const auto& entry : fs::recursive_directory_iterator(out)) {
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
   }
+}
+
+// Runs whose configs differ only in the bed's seed are one ensemble; another law is not.
+TEST(AnalyzeApp, RunsThatDifferOnlyInTheSeedAreAnEnsemble) {
+  Scratch scratch;
+  const fs::path a = write_run(scratch.path() / "seed3", "hertz", 3);
+  const fs::path b = write_run(scratch.path() / "seed4", "hertz", 4);
+  const fs::path c = write_run(scratch.path() / "nonlocal", "nonlocal", 5);
+  const fs::path out = scratch.path() / "out";
+  const Outcome o = analyze(quote(b.string()) + " " + quote(c.string()) + " " + quote(a.string()) +
+                                " --out " + quote(out.string()) + " --quiet --no-plots",
+                            scratch.path());
+  ASSERT_EQ(o.status, 0) << o.err;
+  const Json report = read_json(out / "report.json");
+  ASSERT_EQ(report["ensembles"].size(), 1u);
+  const Json& e = report["ensembles"][0];
+  EXPECT_EQ(e["seeds"], (Json{3, 4}));
+  EXPECT_EQ(e["runs"], (Json{a.string(), b.string()}));
+  // Six frames fit no law here; the statistics are the unit tests' (ensemble_test.cpp).
+  EXPECT_TRUE(e["parameters"].is_object());
+  EXPECT_EQ(e["label"], "Hertz, nu = 0.35");
 }
 
 TEST(AnalyzeApp, MissingFrameFileIsBadInputNamingTheFile) {

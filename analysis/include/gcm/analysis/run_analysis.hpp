@@ -10,6 +10,7 @@
 // What a fit assumes about the law comes from RunInfo::traits, never from its name.
 //
 // Unconverged frames are analysed, flagged and excluded from every fit.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -40,6 +41,11 @@ struct RunInfo {
   std::string status{};               ///< "running", "complete" or "failed"
   std::string message{};              ///< why it failed
   RunRole role = RunRole::analysed;
+  /// The run's protocol without the bed's seed (e.g. its config with the seed removed),
+  /// the key that makes runs realisations of one ensemble (ensemble.hpp); empty when the
+  /// run is no realisation of a seeded protocol (an imported bed).
+  std::string protocol{};
+  std::uint64_t bed_seed = 0;  ///< the realisation, when protocol is set
 };
 
 /// The laws of one run.
