@@ -153,6 +153,27 @@ class Report:
                             rows.extend(_fit_rows(distribution[estimator], where))
         return _table(rows)
 
+    @property
+    def ensembles(self) -> pd.DataFrame:
+        """The realisations of each protocol over bed seeds (report.json "ensembles"): one
+        row per ensemble and parameter with ensemble (its index), label, fit, parameter,
+        realisations, held, mean, std_dev, min, max, mean_ci95_low/high,
+        prediction_ci95_low/high (one more realisation) and fit_ci95_half_width. Empty
+        when the report has none (also reports written before ensembles existed)."""
+        rows = []
+        for index, ensemble in enumerate(self.raw.get("ensembles", [])):
+            for fit, parameters in ensemble.get("parameters", {}).items():
+                for name, spread in parameters.items():
+                    row = {"ensemble": index, "label": ensemble.get("label"), "fit": fit,
+                           "parameter": name, "runs": len(ensemble.get("runs", []))}
+                    for key, value in spread.items():
+                        if isinstance(value, list):
+                            row[key + "_low"], row[key + "_high"] = (value + [None, None])[:2]
+                        else:
+                            row[key] = value
+                    rows.append(row)
+        return _table(rows)
+
     def law(self, run: int | str, fit: str) -> pd.DataFrame:
         """The parameters of one law of one run (by index or label), indexed by name."""
         table = self.fits

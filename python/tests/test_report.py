@@ -1,8 +1,10 @@
 """gcm.open_report on the report gcm-analyze made of the two test runs, and on the
 committed reference report (converged fits with intervals)."""
 
+import json
 import math
 
+import pandas as pd
 import pytest
 
 import gcm
@@ -68,6 +70,27 @@ def test_reference_report_gives_values_and_intervals(reference_report_path):
     assert {"step", "distribution", "estimator", "status", "parameter", "value"} <= set(
         distributions.columns)
     assert set(distributions["estimator"]) == {"likelihood", "histogram"}
+
+
+def test_ensembles_are_a_row_per_parameter(tmp_path):
+    document = {"format": "gcm-report", "format_version": 1, "runs": [], "ensembles": [
+        {"label": "Hertz, nu = 0.35", "runs": ["a", "b", "c"], "seeds": [1, 2, 3],
+         "parameters": {"coordination": {"rho_c": {
+             "realisations": 3, "held": 0, "mean": 0.61, "std_dev": 0.01, "min": 0.6,
+             "max": 0.62, "mean_ci95": [0.585, 0.635], "prediction_ci95": [0.56, 0.66],
+             "fit_ci95_half_width": None}}}}]}
+    path = tmp_path / "report.json"
+    path.write_text(json.dumps(document))
+    table = gcm.open_report(path).ensembles
+    assert list(table["parameter"]) == ["rho_c"]
+    row = table.iloc[0]
+    assert row["runs"] == 3 and row["realisations"] == 3
+    assert row["prediction_ci95_low"] == 0.56 and row["prediction_ci95_high"] == 0.66
+    assert pd.isna(row["fit_ci95_half_width"])
+
+
+def test_a_report_without_ensembles_has_an_empty_table(report):
+    assert report.ensembles.empty
 
 
 def test_foreign_report_is_refused(tmp_path):
