@@ -1,6 +1,7 @@
 // tables.md and tables.tex, laid out like the paper's Figure 2(b) and 4(b) tables.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -131,7 +132,8 @@ std::string ensembles_markdown(const Report& report) {
       "Runs whose configs differ only in the bed's seed. s: the sample standard deviation over "
       "the realisations; mean ± t s / sqrt(n) (95 %); one realisation: ± t s sqrt(1 + 1/n), the "
       "95 % prediction interval a single run is compared with; fit: the median over the runs of "
-      "the fit's own 95 % half-width. K_H and K_NL in MPa.\n");
+      "the fit's own 95 % half-width. K_H and K_NL in MPa. Parameters every run held at "
+      "another fit's value or at a constant are left out (report.json has them).\n");
   for (const Ensemble& e : ensembles) {
     std::string seeds;
     for (std::uint64_t seed : e.seeds)
@@ -143,7 +145,13 @@ std::string ensembles_markdown(const Report& report) {
         "| Fit | Parameter | n | mean | s | mean ± (95 %) | one realisation ± (95 %) | fit ± (95 "
         "%, median) | s / fit half-width |\n";
     out += "|---|---|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> shown;
     for (const ParameterSpread& p : e.parameters) {
+      // A parameter every member held is a copy of an earlier fit's (rho_c in the
+      // pressure fits) or a constant of the model (sigma_c = 0): report.json has it.
+      const bool copied = std::find(shown.begin(), shown.end(), p.name) != shown.end();
+      if (p.held == p.realisations && (copied || p.std_dev == 0.0)) continue;
+      shown.push_back(p.name);
       const double scale = table_scale(p.name);
       const auto number = [](double v) {
         return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("---");

@@ -128,6 +128,27 @@ TEST(Ensemble, OneRealisationHasNoSpreadAndTheReportSaysSo) {
   EXPECT_NE(tables_markdown(report).find("## Realisations"), std::string::npos);
 }
 
+TEST(Ensemble, TheTablesLeaveOutCopiesAndConstantsThatEveryRunHeld) {
+  std::vector<RunAnalysis> runs;
+  runs.push_back(run("a", "A", 1, 0.60, 0.001, 0.5));
+  runs.push_back(run("b", "A", 2, 0.61, 0.002, 0.5));
+  for (RunAnalysis& r : runs) {
+    const double rho_c = r.laws.coordination.parameters[0].value;
+    r.laws.pressure_punch = fit(FitStatus::converged, {estimate("rho_c", rho_c, 0.0, true),
+                                                       estimate("sigma_c", 0.0, 0.0, true),
+                                                       estimate("K_H", 1.7e9 + rho_c, 1e7)});
+  }
+  Report report{.generator = "test", .runs = runs};
+  const std::string tables = tables_markdown(report);
+  EXPECT_NE(tables.find("| coordination | rho_c |"), std::string::npos);
+  EXPECT_NE(tables.find("| pressure_punch | K_H |"), std::string::npos);
+  EXPECT_EQ(tables.find("| pressure_punch | rho_c |"), std::string::npos);
+  EXPECT_EQ(tables.find("| pressure_punch | sigma_c |"), std::string::npos);
+  // report.json keeps them.
+  const nlohmann::json j = nlohmann::json::parse(report_json(report));
+  EXPECT_EQ(j["ensembles"][0]["parameters"]["pressure_punch"]["rho_c"]["held"], 2);
+}
+
 TEST(Ensemble, ARunAloneIsNoEnsembleAndTheTablesHaveNoSection) {
   std::vector<RunAnalysis> runs;
   runs.push_back(run("a", "A", 1, 0.60, 0.001, 0.5));
