@@ -421,7 +421,8 @@ def compare_tables(report, tables):
                     ensemble = ensemble_of(report, run)
                     mean, hw, n, fit_hw = ensemble_spread(ensemble, par["fit"], name)
                     value, gcm_hw = mean * scale, hw * scale
-                    run_cell = f"ensemble of {n} ({', '.join(ensemble['runs'])})"
+                    seeds = ensemble.get("seeds") or ensemble["runs"]
+                    run_cell = f"ensemble of {n} (seeds {', '.join(str(x) for x in seeds)})"
                     fit_text = "" if fit_hw is None else f"; one fit ± {fmt(fit_hw * scale, 2)}"
                     gcm_text = (f"{fmt(value)} ± {fmt(gcm_hw, 2)} (one realisation of {n}"
                                 f"{fit_text})")

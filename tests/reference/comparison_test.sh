@@ -107,9 +107,9 @@ grep -q "missing: no fit 'neighbours' in run hertz-nu035" "$dir/stdout" ||
 # A run of an ensemble: gcm's side is the ensemble mean with the prediction half-width of
 # one realisation (0.61 -+ 0.05 here), not the run's own fit.
 report 'r["runs"][0]["fits"] = {"coordination": {"status": "converged", "parameters": {"theta": {"value": 0.9, "ci95": [0.89, 0.91], "held": False}}}}
-r["ensembles"] = [{"runs": ["hertz-nu035", "b"], "parameters": {"coordination": {"theta": {"realisations": 5, "mean": 0.61, "prediction_ci95": [0.56, 0.66], "fit_ci95_half_width": 0.01}}}}]'
+r["ensembles"] = [{"runs": ["hertz-nu035", "b"], "seeds": [1, 2], "parameters": {"coordination": {"theta": {"realisations": 5, "mean": 0.61, "prediction_ci95": [0.56, 0.66], "fit_ci95_half_width": 0.01}}}}]'
 expect 0 "" "an ensemble" "$dir/report.json" "$tables"
-grep -q "ensemble of 5 (hertz-nu035, b) | .* | 0.6100 ± 0.050 (one realisation of 5; one fit ± 0.010) | +0.1091 | +2.18" \
+grep -q "ensemble of 5 (seeds 1, 2) | .* | 0.6100 ± 0.050 (one realisation of 5; one fit ± 0.010) | +0.1091 | +2.18" \
   "$dir/stdout" || fail "an ensemble: its mean and prediction half-width are not gcm's side"
 report 'r["ensembles"] = [{"parameters": {}}]'
 expect 2 "ensembles[0].runs: missing key" "an ensemble without runs" "$dir/report.json" "$tables"
