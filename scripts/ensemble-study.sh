@@ -14,7 +14,8 @@
 # Resumable: a complete run is kept, a stopped one resumed. A run directory already at
 # RUNS/NAME-N-seedS (NAME the config's file name without .json) is used as it is, so a run
 # made elsewhere (e.g. by tolerance-study.sh with the default criterion) can be linked in.
-# OUT_DIR gets report.json, tables.md, tables.tex, plots/ and COMPARISON.md.
+# OUT_DIR gets report.json, tables.md, tables.tex, plots/ and COMPARISON.md (headed by
+# OUT_DIR/comparison-header.md when it exists).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 (($# >= 3)) || { echo "usage: scripts/ensemble-study.sh N OUT_DIR SEED..." >&2; exit 2; }
@@ -46,7 +47,9 @@ for seed in "$@"; do
     "${resume[@]}"
 done
 "$build/apps/gcm-analyze" "${dirs[@]}" --out "$out" --quiet
+# OUT_DIR/comparison-header.md, when there is one, says what the runs are.
+preamble=(); [[ -f $out/comparison-header.md ]] && preamble=(--preamble "$out/comparison-header.md")
 python3 scripts/compare-paper.py "$out/report.json" data/paper/tables.json \
   --title "gcm against the paper: $# realisations of $name at $spheres spheres" \
-  --out "$out/COMPARISON.md"
+  "${preamble[@]}" --out "$out/COMPARISON.md"
 echo "ensemble-study: report in $out (tables.md: Realisations; COMPARISON.md)" >&2
