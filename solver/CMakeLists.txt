@@ -1,9 +1,13 @@
 gcm_add_module(solver
   SOURCES
+    src/bed_check.cpp
+    src/bed_draws.cpp
+    src/bulk_measure.cpp
     src/compaction.cpp
     src/contact_law.cpp
     src/contact_network.cpp
     src/deposition.cpp
+    src/deposition_engine.cpp
     src/equilibrium.cpp
     src/equilibrium_detail.cpp
     src/fire_newton.cpp
@@ -18,6 +22,7 @@ gcm_add_module(solver
     src/preconditioned_lbfgs.cpp
     src/sparse_hessian.cpp
     src/stop_request.cpp
+    src/support_forces.cpp
   PUBLIC_DEPS gcm::core
   PRIVATE_DEPS fmt::fmt OpenMP::OpenMP_CXX CHOLMOD::CHOLMOD)
 # Eigen's own OpenMP would make reductions depend on the thread count.

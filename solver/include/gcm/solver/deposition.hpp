@@ -33,7 +33,8 @@
 // level (verified: GCC 12 -O0/-O2, Clang 14 -O2 and -O3 -march=native), single-
 // threaded. GCC builds that fuse a*b+c into FMA instructions (-march=native, even
 // with -ffp-contract=off) give other, equally valid beds. (Radii drawn from a
-// normal or lognormal law, draw_radii below, also pass through erfc, log and exp.)
+// normal or lognormal law, draw_radii in bed_draws.hpp, also pass through erfc, log
+// and exp.)
 //
 // Polydisperse beds: the spheres may have any radii, deposited in the order given.
 // Contact distances are R + R_k, the cell grid has edge 2 R_max (so every possible
@@ -53,37 +54,13 @@
 #include <string>
 #include <vector>
 
-#include "gcm/core/config.hpp"
+// The rest of the deposition's public interface: what to deposit, the bulk measure
+// deposit_ballistic reports, and the bed check (included here so that one include serves).
+#include "gcm/solver/bed_check.hpp"
+#include "gcm/solver/bed_draws.hpp"
+#include "gcm/solver/bulk_measure.hpp"
 
 namespace gcm::solver {
-
-// ---------------------------------------------------------------------------------
-// What to deposit: radii and materials of a generated bed, reproducible from the bed's
-// seed. Each draw has its own std::mt19937_64 stream derived from the seed (the drop
-// points of deposit_ballistic use the seed itself), so changing the radius law does
-// not move the materials and vice versa. Uniforms are built from the engine's top 53
-// bits, u = (k + 1/2) 2^-53 in (0, 1), and every transformation is an explicit formula
-// (no std:: distribution, whose output differs between standard libraries): radii of
-// the continuous laws are RadiusDistribution::quantile(u) (uniform, truncated normal
-// and lognormal by inverse CDF, the normal through erfc, log and exp, so bit-identical
-// for a given maths library; the uniform law uses only * and +).
-
-/// `count` (>= 0) radii, m, in deposition order. Monodisperse: all equal, nothing
-/// drawn. Uniform, normal, lognormal: independent draws by inverse CDF. Table: exact
-/// counts (number fraction x count, rounded cumulatively so that they sum to count: a
-/// row's count is off by less than 1 from fraction x count) in a random order (Fisher-
-/// Yates on raw 64-bit draws). Throws InputError for an invalid distribution. O(count).
-/// Example: draw_radii(config.particles.radius, config.particles.count, config.bed.seed).
-Eigen::VectorXd draw_radii(const RadiusDistribution& distribution, int count, std::uint64_t seed);
-
-/// Material indices 0 ... fractions.size() - 1 of `count` particles with the given
-/// number fractions (each > 0, summing to about 1): exact counts as for a radius
-/// table, in a random order. Throws InputError for empty or non-positive fractions. O(count).
-std::vector<int> draw_materials(const std::vector<double>& fractions, int count,
-                                std::uint64_t seed);
-
-// ---------------------------------------------------------------------------------
-// Deposition.
 
 /// Knobs of deposit_ballistic; the defaults suit the reference study.
 struct DepositionOptions {
@@ -146,32 +123,6 @@ struct DepositionSummary {
 DepositionSummary deposit_ballistic(const Eigen::VectorXd& radii, const DepositionOptions& options,
                                     Eigen::Matrix3Xd& positions);
 
-/// The bulk of a deposited bed and its solid fraction (measure_bulk).
-struct BulkMeasure {
-  double gap = 0.0;      ///< distance kept from every boundary, m (gap_radii x mean radius)
-  double radius = 0.0;   ///< the region r <= radius, m (die_radius - gap)
-  double z_lower = 0.0;  ///< ... and z_lower <= z <= z_upper, m (z_lower = gap)
-  double z_upper = 0.0;  ///< surface height - gap, m
-  double surface = 0.0;  ///< height of the free surface, m (see measure_bulk)
-  int centres = 0;       ///< sphere centres inside the region
-  /// Volume of the spheres inside the region (each sphere cut exactly by the planes,
-  /// by the cylinder to about 1e-6 of its volume) over the region's volume. NaN when
-  /// the region is empty.
-  double packing_fraction = 0.0;
-};
-
-/// The solid fraction of the bulk of a bed on the lower punch z = 0 in a die of radius
-/// die_radius (m): the coaxial cylinder gap_radii (> 0) mean radii away from the die
-/// wall, the punch and the free surface (docs/physics.md §6.1's Gap = 4R, with the
-/// mean radius as in the analysis). The free surface of a ballistic bed is rough over
-/// a few diameters, so its highest sphere says little about where the dense bed ends:
-/// its height is the median, over the square columns of side 2 x mean radius inside
-/// the region's radius, of the highest sphere surface with its centre in the column.
-/// Spheres must not overlap (their volumes are added). Throws InputError when the
-/// sizes disagree or an argument is out of range. O(N).
-BulkMeasure measure_bulk(const Eigen::Matrix3Xd& positions, const Eigen::VectorXd& radii,
-                         double die_radius, double gap_radii = 4.0);
-
 /// The end of one drop (drop_sphere).
 struct DropResult {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< final centre, m
@@ -192,35 +143,5 @@ struct DropResult {
 DropResult drop_sphere(const Eigen::Matrix3Xd& bed, const Eigen::VectorXd& bed_radii,
                        double die_radius, double radius, const Eigen::Vector2d& drop_xy,
                        int max_moves = 10000, std::uint64_t seed = 1);
-
-/// The independent verdict of check_bed on a bed under gravity -z.
-struct StabilityReport {
-  int particles = 0;
-  int overlapping_pairs = 0;      ///< pairs with R_i + R_j - |x_i - x_j| > tolerance
-  double max_overlap = 0.0;       ///< largest pair overlap, m (0 if none)
-  int outside_die = 0;            ///< spheres with r + R > die_radius + tolerance
-  double max_wall_overlap = 0.0;  ///< largest r + R - die_radius, m (0 if none)
-  int below_punch = 0;            ///< spheres with z - R < -tolerance
-  int on_punch = 0;               ///< spheres with |z - R| <= tolerance: stable by themselves
-  int on_die_wall = 0;            ///< stable spheres whose only stable triples include the wall
-  int unstable = 0;               ///< neither on the punch nor on a stable triple of supports
-  int first_unstable = -1;        ///< index of the first unstable sphere, -1 if none
-  double bed_height = 0.0;        ///< highest sphere surface, m
-  double packing_fraction = 0.0;  ///< sum of sphere volumes / (pi die_radius^2 bed_height)
-  bool ok = false;                ///< no overlap, nothing outside, nothing unstable
-  std::string message;            ///< what failed, naming the first offending sphere
-};
-
-/// Checks a bed independently of how it was made: no pair overlap and no sphere
-/// beyond the die wall or below the punch (z = 0) by more than `tolerance` (m, >= 0);
-/// every sphere rests on the punch (|z - R| <= tolerance) or has three supports
-/// (spheres or the die wall touching within tolerance) whose contact points form a
-/// triangle crossed by the vertical ray down from its centre. That ray test is the
-/// condition that gravity is a non-negative combination of the three contact normals
-/// n_k (unit, from contact point to centre): e_z = sum lambda_k n_k, lambda_k >= -1e-9.
-/// Cost: O(N) with a cell grid (plus the triples of each sphere's touching contacts).
-/// Throws gcm::InputError when the sizes disagree or die_radius <= 0.
-StabilityReport check_bed(const Eigen::Matrix3Xd& positions, const Eigen::VectorXd& radii,
-                          double die_radius, double tolerance);
 
 }  // namespace gcm::solver
