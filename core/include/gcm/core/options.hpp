@@ -32,63 +32,66 @@ std::string to_string(Preconditioner preconditioner);
 /// Throws InputError naming the allowed values.
 Preconditioner preconditioner_from_string(const std::string& name);
 
-/// Static equilibrium by Newton on the sparse stiffness.
+/// Static equilibrium by Newton on the sparse stiffness (docs/physics.md §4.2, §4.3).
+/// Forces are relative to the mean contact force and lengths to the mean radius, so that
+/// one setting serves every bed size, material and load.
 struct EquilibriumOptions {
-  /// The solver's strategy.
+  /// The solver's strategy (each enumerator says what it suits).
   EquilibriumStrategy strategy = EquilibriumStrategy::fire_newton;
-  /// Converged when every particle's net force <= force_tolerance x mean contact force. (0, 1e-2]
+  /// Converged when every particle's net force <= force_tolerance x mean contact force:
+  /// a relative criterion, met alike at every load. Dimensionless, (0, 1e-2].
   double force_tolerance = 1e-9;
-  /// ... or <= absolute_force_floor x E R^2 (mean E and R), for unloaded packings. [0, 1e-6]
+  /// ... or <= absolute_force_floor x E R^2 (mean E and R): an unloaded packing has no
+  /// contact force to be relative to. Dimensionless, [0, 1e-6].
   double absolute_force_floor = 1e-12;
-  /// Newton iterations before giving up. >= 1
+  /// Newton iterations before giving up, a bound on a solve that cannot converge. >= 1
   int max_iterations = 200;
-  /// Largest relative residual of the inner linear solve (inexact Newton forcing term);
-  /// it is tightened as the residual falls. (0, 1)
+  /// Largest relative residual of the inner linear solve (inexact Newton forcing term):
+  /// an exact solve far from equilibrium is wasted, so it is tightened as the residual
+  /// falls. Dimensionless, (0, 1).
   double linear_tolerance = 1e-2;
-  /// Conjugate-gradient iterations per Newton step. >= 1
+  /// Conjugate-gradient iterations per Newton step, a bound on one inner solve. >= 1
   int max_linear_iterations = 5000;
-  /// Initial trust radius: the largest displacement of any one particle in a Newton
-  /// step, in mean radii; it adapts up to 1 mean radius. (0, 1]
+  /// Initial trust radius, the largest displacement of any one particle in a Newton
+  /// step, because the Newton model holds only while the contacts stay as they are; it
+  /// adapts up to 1 mean radius. Mean radii, (0, 1].
   double trust_radius = 0.05;
-  /// Extra distance, in radii, beyond the contact cut-off for the neighbour list; the list
-  /// is rebuilt when a particle moved more than half of it. (0, 2]
+  /// Extra distance beyond the contact cut-off for the neighbour list, which is rebuilt
+  /// when a particle moved more than half of it: a larger skin rebuilds less often and
+  /// holds more pairs. Radii, (0, 2].
   double neighbour_skin = 0.3;
-  /// When Newton stalls (contacts opening and closing within a step, as in the
-  /// rearrangements near jamming), up to this many FIRE relaxation iterations (damped
-  /// dynamics, Bitzek et al. 2006) are run before Newton resumes. Relaxation on the
-  /// law's energy is charged only for windows of 5,000 iterations that made no
-  /// progress (energy down by 0.01 % or max |net force| halved), so a packing creeping
-  /// through rearrangements at jamming is not cut off. The harmonic relaxation of an
-  /// unloaded packing draws its first 5,000 iterations from this budget; the windows
-  /// it earns by its progress are extra (see solve_equilibrium). [0, 1e7]
+  /// FIRE relaxation iterations (damped dynamics, Bitzek et al. 2006) run when Newton
+  /// stalls, as where contacts open and close in the rearrangements near jamming; only
+  /// windows without progress are charged, so a packing that creeps on is not cut off
+  /// (docs/physics.md §4.3). Iterations, [0, 1e7].
   int relaxation_iterations = 50000;
-  /// FIRE hands back to Newton when max |net force| <= this x mean contact force. (0, 1)
+  /// FIRE hands back to Newton when max |net force| <= this x mean contact force, where
+  /// Newton takes over again. Dimensionless, (0, 1).
   double relaxation_target = 1e-4;
   /// Under a nonlocal law, Newton's model near equilibrium is the exact Jacobian with
   /// dgNL/dx (gcm/solver/nonlocal_tangent.hpp), solved by GMRES, instead of holding gNL
-  /// frozen over the step (the paper's staggered scheme). No effect under Hertz (the same
-  /// bits). On by default since round 17 of bench/RESULTS.md: the frozen model converges
-  /// only linearly, and on a 10,000-sphere bed it could not bring one step (rho 0.646 ->
-  /// 0.649) below a relative residual of 3e-8 (the run failed after six bisections), which
-  /// the exact Jacobian solved in 11 Newton steps; a whole 5,000-sphere run takes as long
-  /// with either model (half the Newton steps). At 40,000 spheres, round 14 saw GMRES step
-  /// along the soft modes of one step, slower than the frozen model there.
+  /// frozen over the step (the paper's staggered scheme), because the frozen model
+  /// converges only linearly and can leave a step unsolved (bench/RESULTS.md, "From
+  /// options.hpp (moved)"). No effect under Hertz (the same bits).
   bool coupled_tangent = true;
-  /// preconditioned_lbfgs: how P^-1 is applied.
+  /// preconditioned_lbfgs: how P^-1 is applied, exact or cheaper and approximate.
   Preconditioner preconditioner = Preconditioner::cholesky;
   /// preconditioned_lbfgs: the preconditioner P is the convex stiffness plus this shift x
   /// each particle's own stiffness (floored at 1e-3 of the mean): it bounds the moves of
-  /// particles with fewer contacts than dimensions. (0, 1e3]
+  /// particles with fewer contacts than dimensions. Dimensionless, (0, 1e3].
   double preconditioner_shift = 1e-2;
-  /// preconditioned_lbfgs: iterations between refactorisations of the preconditioner
-  /// (also refactorised when a line search fails). >= 1
+  /// preconditioned_lbfgs: iterations between refactorisations of the preconditioner,
+  /// fewer factorisations for a preconditioner that lags the contacts (also refactorised
+  /// when a line search fails). >= 1
   int preconditioner_refresh = 50;
-  /// preconditioned_lbfgs: correction pairs kept. [1, 100]
+  /// preconditioned_lbfgs: correction pairs kept, more curvature for more memory (two 3N
+  /// vectors each). [1, 100]
   int lbfgs_memory = 20;
-  /// preconditioned_lbfgs: the largest move of one particle per iteration, in mean radii
-  /// (a per-particle trust region for floppy particles). (0, 1]
+  /// preconditioned_lbfgs: the largest move of one particle per iteration, a
+  /// per-particle trust region for floppy particles. Mean radii, (0, 1].
   double lbfgs_largest_move = 0.05;
-  /// Worker threads; 0 means all cores. [0, 1024]
+  /// Worker threads; 0 means all cores. Results do not depend on it (reductions are
+  /// deterministic). [0, 1024]
   int threads = 0;
 
   std::string validate() const;
@@ -107,10 +110,11 @@ struct CompactionOptions {
   Schedule schedule = Schedule::displacement;  ///< uniform in punch displacement by default
   std::vector<double> densities;               ///< the schedule when schedule == list, increasing
   int max_bisections = 6;  ///< a failed step is retried with 2, 4, ... sub-steps. [0, 20]
-  /// Empty, or {low, high} with 0 < low < high: the scheduled steps whose relative
-  /// density lies strictly between the two are not solved, so the step after the last
-  /// density <= low goes straight to the first >= high. For crossing the jamming point
-  /// in one step, where a uniform step creeps for hours (bench/RESULTS.md, round 11).
+  /// Empty, or {low, high} with 0 < low < high (relative densities): the scheduled steps
+  /// whose relative density lies strictly between the two are not solved, so the step
+  /// after the last density <= low goes straight to the first >= high, because small
+  /// steps across the jamming point can creep for hours where one step crosses it
+  /// (bench/RESULTS.md, "From options.hpp (moved)").
   std::vector<double> skip;
 
   std::string validate() const;
