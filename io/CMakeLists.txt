@@ -28,6 +28,7 @@ gcm_add_module(io
     src/run_lock.cpp
     src/run_manifest.cpp
     src/text_fields.cpp
+    src/vtk_reconcile.cpp
     src/vtk_writer.cpp
   PUBLIC_DEPS gcm::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json hdf5::hdf5 OpenSSL::Crypto fmt::fmt)

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -19,6 +18,7 @@
 #include "gcm/io/config_io.hpp"
 #include "gcm/io/frame_io.hpp"
 #include "gcm/io/run_directory.hpp"
+#include "gcm/io/vtk_reconcile.hpp"
 #include "gcm/io/vtk_writer.hpp"
 #include "gcm/solver/compaction.hpp"
 #include "gcm/solver/contact_law.hpp"
@@ -58,7 +58,7 @@ std::vector<std::string> physics_differences(SimulationConfig recorded, Simulati
 
 /// Commits `frame` to the run and, with output.vtk, writes its ParaView files and
 /// rewrites the series. The frame comes first: VTK files are derived data, which
-/// --resume can always rebuild from the frames (restore_vtk_output). Errors name the
+/// --resume can always rebuild from the frames (io::reconcile_vtk). Errors name the
 /// step. A failed commit leaves no partial frame under its final name (write_frame is
 /// atomic); when only run.json could not be rewritten, the complete but unlisted frame
 /// file stays, and --resume removes it as after a kill.
@@ -75,67 +75,6 @@ void record_frame(io::RunDirectory& run, const Frame& frame, const io::FrameStat
   } catch (const IoError& error) {
     throw IoError(fmt::format("VTK files of step {} not saved: {}", frame.step, error.what()));
   }
-}
-
-/// True for the names write_vtk_frame and write_vtk_series give (and their temporaries):
-/// only those are ever removed from vtk/, which may also hold a user's own files.
-bool is_vtk_output_name(std::string_view name) {
-  if (name.ends_with(".tmp")) name.remove_suffix(4);
-  if (name == "particles.pvd" || name == "contacts.pvd" || name == "walls.pvd") return true;
-  for (const auto& [prefix, suffix] :
-       {std::pair<std::string_view, std::string_view>{"particles-", ".vtu"},
-        {"contacts-", ".vtu"},
-        {"walls-", ".vtp"}}) {
-    if (name.size() > prefix.size() + suffix.size() && name.starts_with(prefix) &&
-        name.ends_with(suffix)) {
-      const std::string_view digits =
-          name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-      return digits.find_first_not_of("0123456789") == std::string_view::npos;
-    }
-  }
-  return false;
-}
-
-/// Makes vtk/ what an uninterrupted run would have written up to the last recorded
-/// frame. A kill may have come between a frame's commit and its VTK files, or during a
-/// VTK write (a temporary is left), and frames dropped by the resume may have left
-/// their VTK files behind: stray files go, missing ones are written again from the
-/// frames (whose checksums the resume has verified), and the series are rewritten.
-void restore_vtk_output(const io::RunDirectory& run, const std::vector<Material>& materials,
-                        Progress& progress) {
-  std::set<std::string> expected{"particles.pvd", "contacts.pvd", "walls.pvd"};
-  for (const io::FrameRecord& record : run.manifest().frames) {
-    const io::VtkFrameFiles files = io::vtk_frame_files(run.dir(), record.step);
-    for (const fs::path* file : {&files.particles, &files.contacts, &files.walls}) {
-      expected.insert(file->filename().string());
-    }
-  }
-  const fs::path vtk = io::vtk_dir(run.dir());
-  std::error_code error;
-  if (fs::is_directory(vtk, error)) {
-    std::vector<fs::path> strays;
-    fs::directory_iterator entries(vtk, error);
-    if (error) throw IoError(vtk.string() + ": cannot list: " + error.message());
-    for (const fs::directory_entry& entry : entries) {
-      const std::string name = entry.path().filename().string();
-      if (is_vtk_output_name(name) && !expected.contains(name)) strays.push_back(entry.path());
-    }
-    for (const fs::path& stray : strays) {
-      if (!fs::remove(stray, error) && error) {
-        throw IoError(stray.string() + ": cannot remove: " + error.message());
-      }
-      progress.message("removed stray file " + stray.string());
-    }
-  }
-  for (const io::FrameRecord& record : run.manifest().frames) {
-    const io::VtkFrameFiles files = io::vtk_frame_files(run.dir(), record.step);
-    if (fs::exists(files.particles) && fs::exists(files.contacts) && fs::exists(files.walls)) {
-      continue;
-    }
-    io::write_vtk_frame(run.dir(), io::read_frame(run.dir() / record.file), materials);
-    progress.message(fmt::format("wrote the missing VTK files of step {}", record.step));
-  }
-  io::write_vtk_series(run.dir(), run.manifest().frames);
 }
 
 /// A key of the resolved law section as written, for a warning that names it.
@@ -253,7 +192,9 @@ int run_simulation(const SimulationRequest& request, Progress& progress) {
   try {
     std::optional<Frame> current;
     Die bed_die;
-    if (resuming && vtk) restore_vtk_output(*run, materials, progress);
+    if (resuming && vtk) {
+      io::reconcile_vtk(*run, materials, [&](const std::string& text) { progress.message(text); });
+    }
     if (const auto last = run->last_step()) {
       current = io::read_frame(io::frame_path(request.out, *last));
       const io::FrameRecord& first = run->manifest().frames.front();

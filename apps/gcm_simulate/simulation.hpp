@@ -17,11 +17,11 @@ struct SimulationRequest {
 
 /// Runs or resumes a simulation; with config.output.vtk also the ParaView files of every
 /// written frame (io/vtk_writer.hpp), which --resume makes consistent with the frames
-/// kept. Returns 0 when complete, 1 when a step failed (run.json says why). Throws
-/// InputError for bad input and IoError for the file system. An error once the run
-/// directory exists is first recorded in run.json (status "failed" with the message)
-/// as far as the file system allows, and the exception's message says whether it was.
-/// Frames are written atomically, so a failed run keeps its complete frames only.
+/// kept (io::reconcile_vtk). Returns 0 when complete, 1 when a step failed (run.json
+/// says why). Throws InputError for bad input and IoError for the file system. An error
+/// once the run directory exists is first recorded in run.json (status "failed" with the
+/// message) as far as the file system allows, and the exception's message says whether
+/// it was. Frames are written atomically, so a failed run keeps its complete frames only.
 int run_simulation(const SimulationRequest& request, Progress& progress);
 
 }  // namespace gcm::apps

@@ -18,6 +18,7 @@
 
 #include "atomic_file.hpp"
 #include "gcm/core/error.hpp"
+#include "vtk_names.hpp"
 
 namespace gcm::io {
 namespace {
@@ -387,10 +388,6 @@ void create_vtk_dir(const std::filesystem::path& dir) {
   }
 }
 
-std::string step_suffix(int step) {
-  return fmt::format("{:06}", step);
-}
-
 }  // namespace
 
 std::filesystem::path vtk_dir(const std::filesystem::path& dir) {
@@ -399,10 +396,12 @@ std::filesystem::path vtk_dir(const std::filesystem::path& dir) {
 
 VtkFrameFiles vtk_frame_files(const std::filesystem::path& dir, int step) {
   const std::filesystem::path base = vtk_dir(dir);
-  const std::string suffix = step_suffix(step);
-  return {.particles = base / ("particles-" + suffix + ".vtu"),
-          .contacts = base / ("contacts-" + suffix + ".vtu"),
-          .walls = base / ("walls-" + suffix + ".vtp")};
+  VtkFrameFiles files;
+  for (const detail::VtkSeriesName& series : detail::kVtkSeriesNames) {
+    files.*series.file = base / fmt::format("{}-{:0{}}{}", series.stem, step,
+                                            detail::kVtkStepDigits, series.extension);
+  }
+  return files;
 }
 
 Eigen::Matrix3Xd contact_net_forces(const Frame& frame) {
@@ -486,9 +485,9 @@ int write_vtk_series(const std::filesystem::path& dir, const std::vector<FrameRe
     text += "  </Collection>\n</VTKFile>\n";
     detail::write_file_atomically(vtk_dir(dir) / series, text);
   };
-  write("particles.pvd", &VtkFrameFiles::particles);
-  write("contacts.pvd", &VtkFrameFiles::contacts);
-  write("walls.pvd", &VtkFrameFiles::walls);
+  for (const detail::VtkSeriesName& name : detail::kVtkSeriesNames) {
+    write(std::string(name.stem) + ".pvd", name.file);
+  }
   return static_cast<int>(listed.size());
 }
 

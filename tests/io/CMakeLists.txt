@@ -5,6 +5,7 @@ gcm_add_test(gcm_io_tests
     frame_io_test.cpp
     packing_io_test.cpp
     run_directory_test.cpp
+    vtk_reconcile_test.cpp
     vtk_writer_test.cpp
   LIBS gcm::io hdf5::hdf5)
 # GCC 12 reports a false maybe-uninitialized inside libstdc++'s <regex> (used by the VTK
