@@ -1,5 +1,5 @@
 add_executable(gcm-deposit main.cpp)
-target_link_libraries(gcm-deposit PRIVATE gcm::solver gcm::io fmt::fmt)
+target_link_libraries(gcm-deposit PRIVATE gcm::cli gcm::solver gcm::io fmt::fmt)
 gcm_set_warnings(gcm-deposit)
 target_include_directories(gcm-deposit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 install(TARGETS gcm-deposit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cli/program.hpp"
 #include "gcm/core/config.hpp"
 #include "gcm/core/error.hpp"
 #include "gcm/io/config_io.hpp"
@@ -25,7 +26,7 @@
 
 namespace {
 
-constexpr std::string_view kUsage =
+constexpr std::string_view kSynopsis =
     R"(usage: gcm-deposit --count N RADIUS --die-diameter D [--seed S]
                    [--material-fractions F0,F1,...] --out FILE.csv
        gcm-deposit --config FILE.json --out FILE.csv
@@ -44,14 +45,6 @@ RADIUS (m) is one of
   --radius-distribution table     --radius-table R0:F0,R1:F1,...
 normal and lognormal are truncated to [A, B]; lognormal: ln R is normal with mean
 ln M (= MU) and standard deviation S; table: radii with number fractions summing to 1.
-
-  --seed S                 unsigned 64-bit seed of the drop points, radii and materials
-                           (default 1, as bed.seed)
-  --material-fractions ... number fractions of materials 0, 1, ... (the material column;
-                           default: all material 0)
-  --config FILE.json       take particles.count, particles.radius, the material fractions,
-                           die.diameter and bed.seed from a gcm-simulate config with
-                           "bed": {"method": "ballistic"} (no other bed flags then)
 )";
 
 [[noreturn]] void bad(std::string_view flag, std::string_view what) {
@@ -120,6 +113,33 @@ const std::map<std::string, std::string, std::less<>> kRadiusFlags = {
     {"radius", "--radius"},      {"min", "--radius-min"},         {"max", "--radius-max"},
     {"mean", "--radius-mean"},   {"std_dev", "--radius-std-dev"}, {"median", "--radius-median"},
     {"sigma", "--radius-sigma"}, {"table", "--radius-table"}};
+
+// The options; the help above describes those it does not list.
+gcm::cli::CommandLine deposit_command_line() {
+  gcm::cli::CommandLine command_line{
+      .program = "gcm-deposit",
+      .synopsis = kSynopsis,
+      .options = {{"--seed", "S",
+                   "unsigned 64-bit seed of the drop points, radii and materials\n"
+                   "(default 1, as bed.seed)"},
+                  {"--material-fractions", "...",
+                   "number fractions of materials 0, 1, ... (the material column;\n"
+                   "default: all material 0)"},
+                  {"--config", "FILE.json",
+                   "take particles.count, particles.radius, the material fractions,\n"
+                   "die.diameter and bed.seed from a gcm-simulate config with\n"
+                   "\"bed\": {\"method\": \"ballistic\"} (no other bed flags then)"},
+                  {"--count", "N", ""},
+                  {"--die-diameter", "D", ""},
+                  {"--out", "FILE.csv", ""},
+                  {"--radius-distribution", "NAME", ""},
+                  {"--radius-mu", "MU", ""}},
+      .epilogue = "",
+      .help_column = 27,
+      .most_positionals = 0};
+  for (const auto& [field, flag] : kRadiusFlags) command_line.options.push_back({flag, "X", ""});
+  return command_line;
+}
 
 // The radius flags each distribution takes.
 std::vector<std::string_view> radius_flags(gcm::RadiusDistributionType type) {
@@ -250,44 +270,20 @@ Request request_from_config(const std::string& file) {
 
 int main(int argc, char** argv) {
   gcm::apps::use_passive_wait_policy(argv);
-  try {
+  static const gcm::cli::CommandLine command_line = deposit_command_line();
+  return gcm::cli::run_program(command_line, argc, argv, [](const gcm::cli::Arguments& given) {
     std::map<std::string, std::string, std::less<>> radius_given;
-    std::optional<std::string> config_file;
-    std::optional<std::string> count_text, diameter_text, seed_text, fractions_text;
-    std::string out;
-    for (int k = 1; k < argc; ++k) {
-      const std::string_view arg = argv[k];
-      if (arg == "--help") {
-        fmt::print("{}", kUsage);
-        return 0;
-      }
-      if (k + 1 >= argc) {
-        throw gcm::InputError(fmt::format("unknown argument or missing value '{}'", arg));
-      }
-      const std::string value = argv[++k];
-      if (arg == "--count") {
-        count_text = value;
-      } else if (arg == "--die-diameter") {
-        diameter_text = value;
-      } else if (arg == "--seed") {
-        seed_text = value;
-      } else if (arg == "--material-fractions") {
-        fractions_text = value;
-      } else if (arg == "--config") {
-        config_file = value;
-      } else if (arg == "--out") {
-        out = value;
-      } else if (arg == "--radius" || arg.starts_with("--radius-")) {
-        bool known = arg == "--radius-distribution" || arg == "--radius-mu";
-        for (const auto& [field, flag] : kRadiusFlags) known = known || flag == arg;
-        if (!known) throw gcm::InputError(fmt::format("unknown argument '{}'", arg));
-        if (!radius_given.emplace(std::string(arg), value).second) {
-          bad(arg, "given twice");
-        }
-      } else {
-        throw gcm::InputError(fmt::format("unknown argument '{}'", arg));
+    for (const auto& [arg, value] : given.given()) {
+      if (arg.starts_with("--radius") && !radius_given.emplace(arg, value).second) {
+        bad(arg, "given twice");
       }
     }
+    const std::optional<std::string> config_file = given.value("--config");
+    const std::optional<std::string> count_text = given.value("--count"),
+                                     diameter_text = given.value("--die-diameter"),
+                                     seed_text = given.value("--seed"),
+                                     fractions_text = given.value("--material-fractions");
+    const std::string out = given.value("--out").value_or("");
     if (out.empty()) throw gcm::InputError("--out is required");
     Request request;
     if (config_file) {
@@ -353,11 +349,5 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "gcm-deposit: radius {}\ngcm-deposit: {}\n", request.radius.describe(),
                summary.brief_report());
     return 0;
-  } catch (const gcm::InputError& error) {
-    fmt::print(stderr, "gcm-deposit: {}\n", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    fmt::print(stderr, "gcm-deposit: error: {}\n", error.what());
-    return 1;
-  }
+  });
 }

@@ -30,3 +30,8 @@ target_compile_definitions(gcm_test_law_tests PRIVATE
   GCM_SIMULATE_EXE="$<TARGET_FILE:gcm-simulate-test-law>"
   GCM_ANALYZE_EXE="$<TARGET_FILE:gcm-analyze>")
 add_dependencies(gcm_test_law_tests gcm-simulate-test-law gcm-analyze)
+
+# The command-line reader the programs share (apps/cli/), on a table of its own.
+gcm_add_test(gcm_cli_tests
+  SOURCES command_line_test.cpp
+  LIBS gcm::cli)
