@@ -98,7 +98,8 @@ TEST(Ensemble, AFailedFitIsNoRealisationAndAHeldValueHasNoInterval) {
   runs.push_back(run("d", "A", 4, 0.63, 0.004, 0.5));
   runs.push_back(run("failed", "A", 5, 0.99, 0.001, 0.5, FitStatus::no_convergence));
   runs[3].laws.coordination.parameters[0].fixed = true;  // d's rho_c held at its profile
-  const ParameterSpread& rho_c = find_ensembles(runs).at(0).parameters.at(0);
+  const std::vector<Ensemble> ensembles = find_ensembles(runs);
+  const ParameterSpread& rho_c = ensembles.at(0).parameters.at(0);
   EXPECT_EQ(rho_c.realisations, 4);
   EXPECT_EQ(rho_c.held, 1);
   // 0.60 ... 0.63: mean 0.615, s = sqrt(0.0005 / 3) = 0.0129099.
@@ -112,7 +113,8 @@ TEST(Ensemble, OneRealisationHasNoSpreadAndTheReportSaysSo) {
   std::vector<RunAnalysis> runs;
   runs.push_back(run("a", "A", 1, 0.60, 0.001, 0.5));
   runs.push_back(run("b", "A", 2, 0.61, 0.002, 0.5, FitStatus::too_few_points));
-  const ParameterSpread& rho_c = find_ensembles(runs).at(0).parameters.at(0);
+  const std::vector<Ensemble> ensembles = find_ensembles(runs);
+  const ParameterSpread& rho_c = ensembles.at(0).parameters.at(0);
   EXPECT_EQ(rho_c.realisations, 1);
   EXPECT_DOUBLE_EQ(rho_c.mean, 0.60);
   EXPECT_TRUE(std::isnan(rho_c.std_dev));
