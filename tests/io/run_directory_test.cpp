@@ -11,30 +11,16 @@
 #include "gcm/io/config_io.hpp"
 #include "gcm/io/frame_io.hpp"
 #include "sample_frame.hpp"
+#include "sample_run.hpp"
 #include "scratch_dir.hpp"
 
 namespace gcm::io {
 namespace {
 
+using testing::new_run;
 using testing::sample_frame;
 using testing::ScratchDir;
-
-SimulationConfig small_config() {
-  return parse_config(R"({
-      "particles": {"count": 5, "radius": 1.25e-4,
-                    "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35, "fraction": 0.5},
-                                  {"young_modulus": 3e9, "poisson_ratio": 0.45, "fraction": 0.5}]},
-      "die": {"diameter": 0.01},
-      "bed": {"method": "ballistic", "seed": 77},
-      "law": {"type": "nonlocal"}})",
-                      "/base", "small.json");
-}
-
-RunDirectory new_run(const std::filesystem::path& dir) {
-  const SimulationConfig config = small_config();
-  return RunDirectory::create(dir, config, current_provenance(2, config.bed.seed),
-                              LawTraits{.nonlocal_term = true, .hertz_normal_force = true});
-}
+using testing::small_config;
 
 /// Commits frames for the given steps, with recognisable statistics.
 void commit_steps(RunDirectory& run, std::initializer_list<int> steps) {

@@ -9,40 +9,28 @@
 #include <string>
 #include <vector>
 
-#include "gcm/io/config_io.hpp"
-#include "gcm/io/provenance.hpp"
 #include "gcm/io/vtk_writer.hpp"
 #include "sample_frame.hpp"
+#include "sample_run.hpp"
 #include "scratch_dir.hpp"
 
 namespace gcm::io {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::kSmallMaterials;
+using testing::new_run;
 using testing::read_bytes;
 using testing::sample_frame;
 using testing::ScratchDir;
 
-const std::vector<Material> kMaterials = {{.young_modulus = 7e9, .poisson_ratio = 0.35},
-                                          {.young_modulus = 3e9, .poisson_ratio = 0.45}};
-
 // A run of frames 0, 1 and 2 with their VTK files, as gcm-simulate writes it.
 RunDirectory run_with_vtk(const fs::path& dir) {
-  const SimulationConfig config = parse_config(R"({
-      "particles": {"count": 5, "radius": 1.25e-4,
-                    "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35, "fraction": 0.5},
-                                  {"young_modulus": 3e9, "poisson_ratio": 0.45, "fraction": 0.5}]},
-      "die": {"diameter": 0.01},
-      "bed": {"method": "ballistic", "seed": 77},
-      "law": {"type": "nonlocal"}})",
-                                               "/base", "small.json");
-  RunDirectory run =
-      RunDirectory::create(dir, config, current_provenance(1, config.bed.seed),
-                           LawTraits{.nonlocal_term = true, .hertz_normal_force = true});
+  RunDirectory run = new_run(dir);
   for (const int step : {0, 1, 2}) {
     const Frame frame = sample_frame(step, 5);
     run.commit_frame(frame, {});
-    append_vtk_frame(run, frame, kMaterials);
+    append_vtk_frame(run, frame, kSmallMaterials);
   }
   return run;
 }
@@ -64,7 +52,7 @@ TEST(VtkReconcile, RemovesStraysKeepsOtherFilesAndRewritesMissingOnes) {
   }
 
   std::vector<std::string> notes;
-  reconcile_vtk(run, kMaterials, [&](const std::string& note) { notes.push_back(note); });
+  reconcile_vtk(run, kSmallMaterials, [&](const std::string& note) { notes.push_back(note); });
 
   for (const fs::path& file : strays) EXPECT_FALSE(fs::exists(file)) << file;
   for (const fs::path& file : kept) EXPECT_TRUE(fs::exists(file)) << file;
@@ -84,7 +72,7 @@ TEST(VtkReconcile, RunWithoutVtkDirectoryGetsEveryFile) {
   const RunDirectory run = run_with_vtk(scratch / "run");
   fs::remove_all(vtk_dir(run.dir()));
   std::vector<std::string> notes;
-  reconcile_vtk(run, kMaterials, [&](const std::string& note) { notes.push_back(note); });
+  reconcile_vtk(run, kSmallMaterials, [&](const std::string& note) { notes.push_back(note); });
   EXPECT_EQ(notes.size(), 3u);
   for (const int step : {0, 1, 2}) {
     EXPECT_TRUE(fs::exists(vtk_frame_files(run.dir(), step).walls)) << step;

@@ -12,20 +12,18 @@
 #include <regex>
 #include <stdexcept>
 
-#include "gcm/io/config_io.hpp"
-#include "gcm/io/provenance.hpp"
 #include "sample_frame.hpp"
+#include "sample_run.hpp"
 #include "scratch_dir.hpp"
 
 namespace gcm::io {
 namespace {
 
+using testing::kSmallMaterials;
+using testing::new_run;
 using testing::read_bytes;
 using testing::sample_frame;
 using testing::ScratchDir;
-
-const std::vector<Material> kMaterials = {{.young_modulus = 7e9, .poisson_ratio = 0.35},
-                                          {.young_modulus = 3e9, .poisson_ratio = 0.45}};
 
 // An independent reader of what the writer promises: an XML head, then one raw
 // appended block in which each array is a UInt64 byte count followed by its values.
@@ -172,7 +170,7 @@ TEST(VtkWriter, NetForceIsTheSumOfTheContactForces) {
 TEST(VtkWriter, ParticlesFileHoldsEverySphereAndItsNetForce) {
   const ScratchDir dir;
   const Frame frame = hand_made_frame();
-  write_vtk_frame(dir.path(), frame, kMaterials);
+  write_vtk_frame(dir.path(), frame, kSmallMaterials);
   const VtkFile file(vtk_frame_files(dir.path(), 3).particles);
   EXPECT_TRUE(file.blocks_tile_data());
   EXPECT_EQ(file.attribute("VTKFile", "type"), "UnstructuredGrid");
@@ -212,7 +210,7 @@ TEST(VtkWriter, ParticlesFileHoldsEverySphereAndItsNetForce) {
 TEST(VtkWriter, ContactsAreLinesBetweenCentresOrToTheWall) {
   const ScratchDir dir;
   const Frame frame = sample_frame(12, 5);
-  write_vtk_frame(dir.path(), frame, kMaterials);
+  write_vtk_frame(dir.path(), frame, kSmallMaterials);
   const VtkFile file(vtk_frame_files(dir.path(), 12).contacts);
   EXPECT_TRUE(file.blocks_tile_data());
   // 5 centres and one foot per wall contact (3 of the 5 contacts).
@@ -255,7 +253,7 @@ TEST(VtkWriter, ContactsAreLinesBetweenCentresOrToTheWall) {
 TEST(VtkWriter, WallsArePunchDiscsAndTheDieCylinderFacingOut) {
   const ScratchDir dir;
   const Frame frame = sample_frame(12, 5);
-  write_vtk_frame(dir.path(), frame, kMaterials);
+  write_vtk_frame(dir.path(), frame, kSmallMaterials);
   const VtkFile file(vtk_frame_files(dir.path(), 12).walls);
   EXPECT_TRUE(file.blocks_tile_data());
   EXPECT_EQ(file.attribute("VTKFile", "type"), "PolyData");
@@ -305,7 +303,7 @@ TEST(VtkWriter, EmptyFrameGivesEmptyButValidFiles) {
   const ScratchDir dir;
   Frame frame = sample_frame(0, 0);
   frame.residual = std::numeric_limits<double>::infinity();  // no contact force to scale by
-  write_vtk_frame(dir.path(), frame, kMaterials);
+  write_vtk_frame(dir.path(), frame, kSmallMaterials);
   const VtkFrameFiles files = vtk_frame_files(dir.path(), 0);
   for (const auto& path : {files.particles, files.contacts}) {
     const VtkFile file(path);
@@ -326,11 +324,11 @@ TEST(VtkWriter, EmptyFrameGivesEmptyButValidFiles) {
 TEST(VtkWriter, RejectsAnInconsistentFrameBeforeWritingAnything) {
   const ScratchDir dir;
   Frame frame = sample_frame(12, 5);
-  EXPECT_THROW(write_vtk_frame(dir.path(), frame, {kMaterials[0]}), std::invalid_argument);
+  EXPECT_THROW(write_vtk_frame(dir.path(), frame, {kSmallMaterials[0]}), std::invalid_argument);
   frame.contacts.j[0] = 7;  // beyond the 5 particles
-  EXPECT_THROW(write_vtk_frame(dir.path(), frame, kMaterials), std::invalid_argument);
+  EXPECT_THROW(write_vtk_frame(dir.path(), frame, kSmallMaterials), std::invalid_argument);
   frame.contacts.j[0] = -4;  // no such wall
-  EXPECT_THROW(write_vtk_frame(dir.path(), frame, kMaterials), std::invalid_argument);
+  EXPECT_THROW(write_vtk_frame(dir.path(), frame, kSmallMaterials), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(vtk_dir(dir.path())));
 }
 
@@ -339,7 +337,7 @@ TEST(VtkWriter, SeriesListsEveryExportedStepInOrderWithItsDensity) {
   std::vector<FrameRecord> records;
   for (const int step : {7, 0, 3, 5}) {
     const Frame frame = sample_frame(step, 5);
-    if (step != 5) write_vtk_frame(dir.path(), frame, kMaterials);  // 5: never exported
+    if (step != 5) write_vtk_frame(dir.path(), frame, kSmallMaterials);  // 5: never exported
     records.push_back({.step = step, .relative_density = frame.relative_density});
   }
   EXPECT_EQ(write_vtk_series(dir.path(), records), 3);
@@ -370,21 +368,11 @@ TEST(VtkWriter, SeriesListsEveryExportedStepInOrderWithItsDensity) {
 
 TEST(VtkWriter, AppendAfterCommitListsEveryCommittedFrame) {
   const ScratchDir dir;
-  const SimulationConfig config = parse_config(R"({
-      "particles": {"count": 5, "radius": 1.25e-4,
-                    "materials": [{"young_modulus": 7e9, "poisson_ratio": 0.35, "fraction": 0.5},
-                                  {"young_modulus": 3e9, "poisson_ratio": 0.45, "fraction": 0.5}]},
-      "die": {"diameter": 0.01},
-      "bed": {"method": "ballistic", "seed": 77},
-      "law": {"type": "nonlocal"}})",
-                                               "/base", "small.json");
-  RunDirectory run =
-      RunDirectory::create(dir / "run", config, current_provenance(1, config.bed.seed),
-                           LawTraits{.nonlocal_term = true, .hertz_normal_force = true});
+  RunDirectory run = new_run(dir / "run");
   for (const int step : {0, 1, 2}) {
     const Frame frame = sample_frame(step, 5);
     run.commit_frame(frame, {});
-    append_vtk_frame(run, frame, kMaterials);
+    append_vtk_frame(run, frame, kSmallMaterials);
   }
   const std::string text = read_bytes(vtk_dir(dir / "run") / "contacts.pvd");
   for (const int step : {0, 1, 2}) {
