@@ -12,6 +12,7 @@ gcm_add_module(analysis
     src/distribution_fit.cpp
     src/ensemble.cpp
     src/frame_analysis.cpp
+    src/held_uncertainty.cpp
     src/histogram.cpp
     src/jamming.cpp
     src/laws.cpp

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <string_view>
 
+#include "gcm/analysis/held_uncertainty.hpp"
 #include "gcm/fitting/power_law.hpp"
 #include "gcm/fitting/profile.hpp"
 
@@ -21,6 +24,11 @@ FitResult failure(FitStatus status, std::string message, std::string model) {
   result.message = std::move(message);
   result.model = std::move(model);
   return result;
+}
+
+fitting::ParameterEstimate& estimate(FitResult& fit, std::string_view name) {
+  return *std::find_if(fit.parameters.begin(), fit.parameters.end(),
+                       [&](const fitting::ParameterEstimate& p) { return p.name == name; });
 }
 
 }  // namespace
@@ -51,21 +59,54 @@ FitResult fit_coordination_law(std::span<const double> rho, std::span<const doub
   fitting::ProfileResult profile =
       fitting::profile_least_squares({.model = model, .x = rho, .y = z, .initial = initial},
                                      "rho_c", lower, upper, {}, profile_options);
+  // rho_c lies in [floor, min rho): the punch carried no load at the floor's frame and
+  // carried it at every frame of the window. The schedule's load steps resolve rho_c no
+  // finer, so an interval reaching beyond that bracket is cut to it.
+  const double physical_lower =
+      lower == options.floor ? lower : -std::numeric_limits<double>::infinity();
   if (!profile.fit.ok() && profile.inner.ok()) {
     // The free refit failed: it left the bracket (the data prefer rho_c beyond it, which
-    // the bracket rules out) or did not converge. Report the profile optimum with rho_c
-    // held there; the message carries the refit's own reason.
+    // the bracket rules out) or did not converge. Report the profile optimum; with a floor
+    // its interval is the bracket, and the other parameters' intervals the union of theirs
+    // with rho_c at either end of it. Without a floor the bracket is no measurement and
+    // rho_c is held there.
     FitResult held = profile.inner;
     held.method = profile.fit.method;
-    held.message = fmt::format(
-        "rho_c held at the profile optimum {:.6g} in its bracket [{:.6g}, {:.6g}] (the free "
-        "refit failed: {}); no interval for rho_c",
-        profile.optimum, lower, upper, profile.fit.message);
     held.model = model.formula;
+    if (!std::isfinite(physical_lower)) {
+      held.message = fmt::format(
+          "rho_c held at the profile optimum {:.6g} in its bracket [{:.6g}, {:.6g}] (the free "
+          "refit failed: {}); no interval for rho_c",
+          profile.optimum, lower, upper, profile.fit.message);
+      return held;
+    }
+    held.message = fmt::format(
+        "rho_c at the profile optimum {:.6g}, its interval the bracket [{:.6g}, {:.6g}] between "
+        "the last unjammed frame and the first jammed one (the free refit failed: {})",
+        profile.optimum, lower, upper, profile.fit.message);
+    held = widen_by_held(
+        std::move(held), {.name = "rho_c", .low = lower, .high = upper}, [&](double rho_c) {
+          return fitting::fit_shifted_power_law({.x = rho, .y = z, .names = names, .shift = rho_c});
+        });
+    fitting::ParameterEstimate& rho_c = estimate(held, "rho_c");
+    rho_c.fixed = false;
+    rho_c.std_error = fitting::kNaN;  // a bracket, not a curvature
+    rho_c.ci95_low = lower;
+    rho_c.ci95_high = upper;
+    rho_c.ci95_percent = 50.0 * (upper - lower) / std::abs(rho_c.value);
     return held;
   }
   profile.fit.model = model.formula;
   profile.fit.message += fmt::format("; rho_c profiled over [{:.6g}, {:.6g}]", lower, upper);
+  if (profile.fit.ok()) {
+    fitting::ParameterEstimate& rho_c = estimate(profile.fit, "rho_c");
+    if (rho_c.ci95_low < physical_lower || rho_c.ci95_high > upper) {
+      rho_c.ci95_low = std::max(rho_c.ci95_low, physical_lower);
+      rho_c.ci95_high = std::min(rho_c.ci95_high, upper);
+      rho_c.ci95_percent = 50.0 * (rho_c.ci95_high - rho_c.ci95_low) / std::abs(rho_c.value);
+      profile.fit.message += "; rho_c's interval cut to that bracket";
+    }
+  }
   return profile.fit;
 }
 

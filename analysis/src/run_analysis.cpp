@@ -7,11 +7,14 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
+#include "gcm/analysis/held_uncertainty.hpp"
 #include "gcm/analysis/laws.hpp"
 
 namespace gcm::analysis {
@@ -49,6 +52,15 @@ void material_means(RunAnalysis& run) {
   run.poisson_ratio = nu / total;
   run.plane_strain_modulus = plane / total;
   run.hertz_stiffness_estimate = run.plane_strain_modulus / (2.0 * std::numbers::pi);
+}
+
+// The 95 % interval of a parameter a law takes from `source`, if it has one.
+std::optional<HeldInterval> interval_of(const FitResult& source, const std::string& name) {
+  const fitting::ParameterEstimate* p = source.find(name);
+  if (!source.ok() || p == nullptr || p->fixed || !(p->ci95_high > p->ci95_low)) {
+    return std::nullopt;
+  }
+  return HeldInterval{.name = name, .low = p->ci95_low, .high = p->ci95_high};
 }
 
 }  // namespace
@@ -165,68 +177,91 @@ void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference,
   }
   const double rho_c = laws.coordination.value("rho_c");
   const double z_c = laws.coordination.value("Z_c");
+  const std::optional<HeldInterval> rho_c_interval = interval_of(laws.coordination, "rho_c");
+  const std::optional<HeldInterval> z_c_interval = interval_of(laws.coordination, "Z_c");
+  // Each law below holds a parameter of the coordination fit; its interval is carried into
+  // the law's intervals by refits at its ends (held_uncertainty.hpp).
+  auto carried = [](FitResult central, const std::optional<HeldInterval>& held,
+                    const std::function<FitResult(double)>& fit_at) {
+    return held ? widen_by_held(std::move(central), *held, fit_at) : central;
+  };
 
-  std::vector<double> zn, n;
   int outside = 0;
-  for (int k : window) {
-    const FrameAnalysis& f = frame(k);
-    if (!f.binomial.valid) continue;
-    if (!(f.coordination.mean > z_c)) {
-      ++outside;
-      continue;
-    }
-    zn.push_back(f.coordination.mean);
-    n.push_back(f.binomial.mean_neighbours);
-  }
-  laws.neighbours = fit_neighbour_law(zn, n, z_c);
-  if (outside > 0) {
-    laws.neighbours.message += fmt::format(
-        "; {} jammed frame(s) with Z <= Z_c left out (outside the law's domain)", outside);
-  }
-
-  std::vector<double> rho_p, sigma_punch, sigma_wall;
-  for (int k : window) {
-    const FrameAnalysis& f = frame(k);
-    if (!(f.relative_density > rho_c)) continue;
-    rho_p.push_back(f.relative_density);
-    sigma_punch.push_back(f.pressure.punch);
-    sigma_wall.push_back(f.pressure.die_wall);
-  }
-  // A local law's pressure is one power law; a nonlocal term adds the second.
-  if (!run.info.traits.nonlocal_term) {
-    laws.pressure_punch = fit_hertz_pressure(rho_p, sigma_punch, rho_c);
-    laws.pressure_wall = fit_hertz_pressure(rho_p, sigma_wall, rho_c);
-  } else {
-    auto term = [&](const FitResult RunLaws::*which) -> std::optional<HertzTerm> {
-      if (hertz_reference == nullptr) return std::nullopt;
-      const FitResult& r = hertz_reference->laws.*which;
-      if (!r.ok()) return std::nullopt;
-      return HertzTerm{.k_h = r.value("K_H"), .beta_h = r.value("beta_H")};
-    };
-    const std::optional<HertzTerm> punch_term = term(&RunLaws::pressure_punch);
-    const std::optional<HertzTerm> wall_term = term(&RunLaws::pressure_wall);
-    laws.pressure_punch = fit_nonlocal_pressure(rho_p, sigma_punch, rho_c, punch_term);
-    laws.pressure_wall = fit_nonlocal_pressure(rho_p, sigma_wall, rho_c, wall_term);
-    if (hertz_reference != nullptr) {
-      laws.hertz_reference = hertz_reference->info.path;
-      for (auto [fit, held] : {std::pair{&laws.pressure_punch, punch_term.has_value()},
-                               std::pair{&laws.pressure_wall, wall_term.has_value()}}) {
-        fit->message +=
-            held ? fmt::format("; K_H, beta_H held from the Hertz run {}", laws.hertz_reference)
-                 : fmt::format("; the Hertz run {} has no converged fit of this pressure",
-                               laws.hertz_reference);
+  auto neighbours_at = [&](double z_held) {
+    std::vector<double> zn, n;
+    outside = 0;
+    for (int k : window) {
+      const FrameAnalysis& f = frame(k);
+      if (!f.binomial.valid) continue;
+      if (!(f.coordination.mean > z_held)) {
+        ++outside;
+        continue;
       }
+      zn.push_back(f.coordination.mean);
+      n.push_back(f.binomial.mean_neighbours);
+    }
+    return fit_neighbour_law(zn, n, z_held);
+  };
+  laws.neighbours = neighbours_at(z_c);
+  const int outside_at_z_c = outside;
+  laws.neighbours = carried(std::move(laws.neighbours), z_c_interval, neighbours_at);
+  if (outside_at_z_c > 0) {
+    laws.neighbours.message += fmt::format(
+        "; {} jammed frame(s) with Z <= Z_c left out (outside the law's domain)", outside_at_z_c);
+  }
+
+  // The jammed frames above a given rho_c: the pressure and alpha_PP laws' domain.
+  auto above = [&](double rho_held, auto&& take) {
+    for (int k : window) {
+      const FrameAnalysis& f = frame(k);
+      if (f.relative_density > rho_held) take(f);
+    }
+  };
+  // A local law's pressure is one power law; a nonlocal term adds the second.
+  auto term = [&](const FitResult RunLaws::*which) -> std::optional<HertzTerm> {
+    if (!run.info.traits.nonlocal_term || hertz_reference == nullptr) return std::nullopt;
+    const FitResult& r = hertz_reference->laws.*which;
+    if (!r.ok()) return std::nullopt;
+    return HertzTerm{.k_h = r.value("K_H"), .beta_h = r.value("beta_H")};
+  };
+  const std::optional<HertzTerm> punch_term = term(&RunLaws::pressure_punch);
+  const std::optional<HertzTerm> wall_term = term(&RunLaws::pressure_wall);
+  auto pressure_at = [&](double Pressures::*side, const std::optional<HertzTerm>& hertz) {
+    return [&, side, hertz](double rho_held) {
+      std::vector<double> rho_p, sigma;
+      above(rho_held, [&](const FrameAnalysis& f) {
+        rho_p.push_back(f.relative_density);
+        sigma.push_back(f.pressure.*side);
+      });
+      return run.info.traits.nonlocal_term ? fit_nonlocal_pressure(rho_p, sigma, rho_held, hertz)
+                                           : fit_hertz_pressure(rho_p, sigma, rho_held);
+    };
+  };
+  const auto punch_at = pressure_at(&Pressures::punch, punch_term);
+  const auto wall_at = pressure_at(&Pressures::die_wall, wall_term);
+  laws.pressure_punch = carried(punch_at(rho_c), rho_c_interval, punch_at);
+  laws.pressure_wall = carried(wall_at(rho_c), rho_c_interval, wall_at);
+  if (run.info.traits.nonlocal_term && hertz_reference != nullptr) {
+    laws.hertz_reference = hertz_reference->info.path;
+    for (auto [fit, held] : {std::pair{&laws.pressure_punch, punch_term.has_value()},
+                             std::pair{&laws.pressure_wall, wall_term.has_value()}}) {
+      fit->message +=
+          held ? fmt::format("; K_H, beta_H held from the Hertz run {}", laws.hertz_reference)
+               : fmt::format("; the Hertz run {} has no converged fit of this pressure",
+                             laws.hertz_reference);
     }
   }
 
-  std::vector<double> rho_a, alpha;
-  for (int k : window) {
-    const FrameAnalysis& f = frame(k);
-    if (!f.pp.force_fit.likelihood.ok() || !(f.relative_density > rho_c)) continue;
-    rho_a.push_back(f.relative_density);
-    alpha.push_back(f.pp.force_fit.likelihood.value("alpha"));
-  }
-  laws.alpha_pp = fit_alpha_law(rho_a, alpha, rho_c);
+  auto alpha_at = [&](double rho_held) {
+    std::vector<double> rho_a, alpha;
+    above(rho_held, [&](const FrameAnalysis& f) {
+      if (!f.pp.force_fit.likelihood.ok()) return;
+      rho_a.push_back(f.relative_density);
+      alpha.push_back(f.pp.force_fit.likelihood.value("alpha"));
+    });
+    return fit_alpha_law(rho_a, alpha, rho_held);
+  };
+  laws.alpha_pp = carried(alpha_at(rho_c), rho_c_interval, alpha_at);
 }
 
 const RunAnalysis* find_hertz_reference(const std::vector<RunAnalysis>& runs,

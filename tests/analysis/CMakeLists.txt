@@ -5,6 +5,7 @@ gcm_add_test(gcm_analysis_tests
     coordination_test.cpp
     distribution_fit_test.cpp
     ensemble_test.cpp
+    held_uncertainty_test.cpp
     laws_test.cpp
     pressure_network_test.cpp
     report_test.cpp

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gcm/analysis/jamming.hpp"
+#include "gcm/fitting/power_law.hpp"
 
 namespace gcm::analysis {
 namespace {
@@ -137,6 +138,54 @@ TEST(Laws, AlphaPpCriticalLike) {
   expect_recovered(fit, "A", 0.8);
   expect_recovered(fit, "kappa", 0.2);
   EXPECT_DOUBLE_EQ(fit.value("alpha_1"), 1.0);
+}
+
+TEST(Laws, ACriticalDensityAtItsBracketsEdgeHasTheBracketAsItsInterval) {
+  // The law jams at 0.58, but the series says the punch carried no load at 0.595 (the
+  // floor): the data prefer rho_c below the bracket [0.595, 0.6), the free refit leaves it,
+  // and rho_c's interval is the bracket; Z_c's covers its fits with rho_c at either end.
+  std::vector<double> rho, z;
+  for (int k = 0; k <= 40; ++k) rho.push_back(0.6 + 0.01 * k);
+  for (double r : rho) z.push_back(kZc + kZ0 * std::pow(r - 0.58, kTheta));
+  const fitting::FitResult fit = fit_coordination_law(rho, z, {.floor = 0.595});
+  ASSERT_TRUE(fit.ok()) << fit.brief_report();
+  const fitting::ParameterEstimate& rho_c = *fit.find("rho_c");
+  EXPECT_FALSE(rho_c.fixed);
+  EXPECT_TRUE(std::isnan(rho_c.std_error));
+  EXPECT_DOUBLE_EQ(rho_c.ci95_low, 0.595);
+  EXPECT_DOUBLE_EQ(rho_c.ci95_high, 0.6 - 1e-9);
+  EXPECT_NEAR(rho_c.value, 0.595, 1e-6);  // the edge the data prefer
+  EXPECT_NEAR(rho_c.ci95_percent, 50.0 * 0.005 / rho_c.value, 1e-6);
+  const fitting::ParameterEstimate& z_c = *fit.find("Z_c");
+  for (double end : {0.595, 0.6 - 1e-9}) {
+    const fitting::FitResult at = fitting::fit_shifted_power_law(
+        {.x = rho,
+         .y = z,
+         .names = {.shift = "rho_c", .offset = "Z_c", .amplitude = "Z_0", .exponent = "theta"},
+         .shift = end});
+    ASSERT_TRUE(at.ok()) << at.brief_report();
+    EXPECT_LE(z_c.ci95_low, at.find("Z_c")->ci95_low) << end;
+    EXPECT_GE(z_c.ci95_high, at.find("Z_c")->ci95_high) << end;
+  }
+  EXPECT_NE(fit.message.find("its interval the bracket"), std::string::npos) << fit.message;
+}
+
+TEST(Laws, ACriticalDensityIntervalIsCutToItsBracket) {
+  // Noisy data: the least-squares interval of rho_c is wider than the bracket [0.585,
+  // 0.5895) between the last unloaded and the first loaded frame, and is cut to it.
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<double> rho = densities(), z;
+  for (double r : rho) z.push_back(kZc + kZ0 * std::pow(r - kRhoC, kTheta) + noise(random));
+  const fitting::FitResult free_fit = fit_coordination_law(rho, z);
+  ASSERT_TRUE(free_fit.ok()) << free_fit.brief_report();
+  const fitting::FitResult fit = fit_coordination_law(rho, z, {.floor = 0.585});
+  ASSERT_TRUE(fit.ok()) << fit.brief_report();
+  const fitting::ParameterEstimate& rho_c = *fit.find("rho_c");
+  ASSERT_LT(free_fit.find("rho_c")->ci95_low, 0.585) << "the test needs a wide interval";
+  EXPECT_DOUBLE_EQ(rho_c.ci95_low, 0.585);
+  EXPECT_LE(rho_c.ci95_high, 0.5895 - 1e-9);
+  EXPECT_NE(fit.message.find("cut to that bracket"), std::string::npos) << fit.message;
 }
 
 TEST(Laws, HeldCriticalDensityMustLieBelowTheData) {

@@ -95,14 +95,35 @@ TEST(RunAnalysis, SyntheticHertzRunGivesBackTheLaws) {
   expect_within(c, "rho_c", laws.rho_c, 3.0);
   expect_within(c, "theta", laws.theta, 3.0);
   expect_within(c, "Z_c", laws.z_c, 3.0);
-  // rho_c enters the pressure fit held at its estimate, whose error the pressure intervals
-  // do not carry: K_H and beta_H are checked against a few percent instead.
+  // rho_c enters the pressure fit held at its estimate; the pressure intervals carry its
+  // interval (refits at both ends), so they hold the truth, and are wider than the
+  // interval with rho_c taken as known.
   const fitting::FitResult& p = run.laws.pressure_punch;
   ASSERT_TRUE(p.ok()) << p.brief_report();
-
   EXPECT_NEAR(p.value("K_H") / laws.k_h, 1.0, 0.05);
   EXPECT_NEAR(p.value("beta_H") / laws.beta_h, 1.0, 0.02);
   EXPECT_DOUBLE_EQ(p.value("rho_c"), c.value("rho_c"));
+  EXPECT_NE(p.message.find("intervals include rho_c's"), std::string::npos) << p.message;
+  const fitting::FitResult conditional = fit_hertz_pressure(
+      [&] {
+        std::vector<double> r;
+        for (int k : run.laws.jammed.frames) r.push_back(run.frames[k].relative_density);
+        return r;
+      }(),
+      [&] {
+        std::vector<double> s;
+        for (int k : run.laws.jammed.frames) s.push_back(run.frames[k].pressure.punch);
+        return s;
+      }(),
+      c.value("rho_c"));
+  ASSERT_TRUE(conditional.ok()) << conditional.brief_report();
+  for (auto [name, truth] : {std::pair{"K_H", laws.k_h}, std::pair{"beta_H", laws.beta_h}}) {
+    const fitting::ParameterEstimate& e = *p.find(name);
+    EXPECT_LE(e.ci95_low, truth) << name;
+    EXPECT_GE(e.ci95_high, truth) << name;
+    EXPECT_GT(e.ci95_percent, conditional.find(name)->ci95_percent) << name;
+    EXPECT_DOUBLE_EQ(e.value, conditional.value(name)) << name;
+  }
   const fitting::FitResult& w = run.laws.pressure_wall;
   ASSERT_TRUE(w.ok()) << w.brief_report();
   EXPECT_NEAR(w.value("K_H") / (laws.wall_fraction * laws.k_h), 1.0, 0.05);

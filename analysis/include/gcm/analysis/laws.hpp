@@ -16,8 +16,12 @@
 // domain (rho_c above a data point); the profile cannot. The bracket is
 // [floor, min rho) when the series has an unjammed frame just below the window (its
 // punch carried no load, so the bed was not jammed there: rho_c >= floor), otherwise
-// [min rho - bracket, min rho). If the free refit leaves the bracket, the profile optimum
-// is reported with rho_c held there (no interval for rho_c) and the message says so.
+// [min rho - bracket, min rho). rho_c's interval is cut to the bracket when it reaches
+// beyond it (only at min rho without a floor). If the free refit leaves the bracket (the
+// data prefer rho_c beyond it; typically below the last unjammed frame), the profile
+// optimum is reported: with a floor its interval is the bracket (std_error NaN: a bracket,
+// not a curvature) and Z_c, Z_0 and theta carry it (held_uncertainty.hpp); without one
+// rho_c is held there, with no interval. The message says which.
 //
 // Every function returns a FitResult whose status says whether it could be done: too few
 // points, no convergence, or invalid input (e.g. a held rho_c not below every density)
