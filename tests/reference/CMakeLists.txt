@@ -39,16 +39,22 @@ add_test(NAME gcm_reference.comparison_rejects_malformed
 add_test(NAME gcm_reference.reproduce_scaled_configs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh ${gcm_python}
                  ${PROJECT_SOURCE_DIR})
+# scripts/finite-size-table.py: sizes from run.json, sorted columns, bad input refused.
+add_test(NAME gcm_reference.finite_size_table
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/finite_size_test.sh ${gcm_python}
+                 ${PROJECT_SOURCE_DIR})
 set_tests_properties(gcm_reference.comparison_regenerates
                      gcm_reference.comparison_rejects_malformed
-                     gcm_reference.reproduce_scaled_configs PROPERTIES
+                     gcm_reference.reproduce_scaled_configs
+                     gcm_reference.finite_size_table PROPERTIES
                      ENVIRONMENT "PYTHON=${gcm_python}"
                      LABELS reference
                      TIMEOUT 300)
 if(NOT Python3_Interpreter_FOUND)
   set_tests_properties(gcm_reference.comparison_regenerates
                        gcm_reference.comparison_rejects_malformed
-                       gcm_reference.reproduce_scaled_configs PROPERTIES DISABLED TRUE)
+                       gcm_reference.reproduce_scaled_configs
+                       gcm_reference.finite_size_table PROPERTIES DISABLED TRUE)
 endif()
 
 set(gcm_reference_default OFF)
