@@ -15,6 +15,7 @@ gcm_add_module(analysis
     src/held_uncertainty.cpp
     src/histogram.cpp
     src/jamming.cpp
+    src/law_diagnosis.cpp
     src/laws.cpp
     src/options.cpp
     src/plots.cpp

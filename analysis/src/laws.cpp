@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "gcm/analysis/held_uncertainty.hpp"
+#include "gcm/analysis/law_diagnosis.hpp"
 #include "gcm/fitting/power_law.hpp"
 #include "gcm/fitting/profile.hpp"
 
@@ -117,6 +118,9 @@ FitResult fit_neighbour_law(std::span<const double> z, std::span<const double> n
        .names = {.shift = "Z_c", .offset = "N_c", .amplitude = "N_0", .exponent = "epsilon"},
        .shift = z_c});
   fit.model = "N - N_c = N_0 (Z - Z_c)^epsilon";
+  if (fit.status == FitStatus::no_convergence) {
+    fit.message += "; " + diagnose_power_law(z, n, z_c, "N", "Z", "Z_c");
+  }
   return fit;
 }
 

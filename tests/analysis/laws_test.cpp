@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gcm/analysis/jamming.hpp"
+#include "gcm/analysis/law_diagnosis.hpp"
 #include "gcm/fitting/power_law.hpp"
 
 namespace gcm::analysis {
@@ -186,6 +187,50 @@ TEST(Laws, ACriticalDensityIntervalIsCutToItsBracket) {
   EXPECT_DOUBLE_EQ(rho_c.ci95_low, 0.585);
   EXPECT_LE(rho_c.ci95_high, 0.5895 - 1e-9);
   EXPECT_NE(fit.message.find("cut to that bracket"), std::string::npos) << fit.message;
+}
+
+TEST(Laws, ANeighboursLawWithoutAnOptimumSaysWhyFromTheData) {
+  // Logarithmic data, N = 8 + 0.6 ln(Z - 5) with noise 0.01: the power law runs to its
+  // limit epsilon -> 0 (N_0 -> inf) and has no optimum; the diagnosis fits that limit and
+  // finds c = 0.6 and residuals that are noise.
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<double> z, n;
+  for (int k = 0; k < 60; ++k) {
+    z.push_back(5.5 + 0.08 * k);
+    n.push_back(8.0 + 0.6 * std::log(z.back() - 5.0) + noise(random));
+  }
+  const fitting::FitResult fit = fit_neighbour_law(z, n, 5.0);
+  ASSERT_EQ(fit.status, fitting::FitStatus::no_convergence) << fit.brief_report();
+  EXPECT_NE(fit.message.find("diagnosis: the law's limit of a vanishing exponent, N = a + c "
+                             "ln(Z - Z_c), fits with c = 0.6"),
+            std::string::npos)
+      << fit.message;
+  EXPECT_NE(fit.message.find("the logarithm describes the data"), std::string::npos);
+  const LogarithmicLimit limit = fit_logarithmic_limit(z, n, 5.0);
+  ASSERT_TRUE(limit.valid);
+  EXPECT_EQ(limit.points, 60);
+  EXPECT_NEAR(limit.c, 0.6, limit.c_half_width);
+  EXPECT_NEAR(limit.a, 8.0, 0.01);
+  EXPECT_GT(limit.runs_z, -1.96);
+}
+
+TEST(Laws, TheDiagnosisTellsASystematicMisfitFromNoise) {
+  // A law that changes along the series (a kink at Z = 6): the logarithm leaves a few long
+  // runs of one sign where noise would give about 1 + 2 n+ n- / n, some 20 of 40.
+  std::vector<double> z, n;
+  for (int k = 0; k < 40; ++k) {
+    z.push_back(5.1 + 0.05 * k);
+    n.push_back(z.back() < 6.0 ? 8.0 : 8.0 + 2.0 * (z.back() - 6.0));
+  }
+  const LogarithmicLimit limit = fit_logarithmic_limit(z, n, 5.0);
+  ASSERT_TRUE(limit.valid);
+  EXPECT_LE(limit.runs, 4);
+  EXPECT_LT(limit.runs_z, -1.96);
+  EXPECT_NE(diagnose_power_law(z, n, 5.0, "N", "Z", "Z_c").find("a systematic misfit"),
+            std::string::npos);
+  EXPECT_NE(diagnose_power_law({}, {}, 5.0, "N", "Z", "Z_c").find("0 points with Z > Z_c"),
+            std::string::npos);
 }
 
 TEST(Laws, HeldCriticalDensityMustLieBelowTheData) {

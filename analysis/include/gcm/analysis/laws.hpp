@@ -49,6 +49,7 @@ fitting::FitResult fit_coordination_law(std::span<const double> rho, std::span<c
 
 /// N - N_c = N_0 (Z - Z_c)^epsilon with Z_c held. Parameters Z_c (held), N_c, N_0, epsilon.
 /// Points with Z <= Z_c are outside the law's domain: pass only Z > Z_c.
+/// A fit without an optimum says why from the data (law_diagnosis.hpp) in its message.
 fitting::FitResult fit_neighbour_law(std::span<const double> z, std::span<const double> n,
                                      double z_c);
 
