@@ -6,5 +6,7 @@ gcm_set_warnings(gcm_micro_bench)
 
 # Replays one load step of a run (solver tuning on the steps that matter).
 add_executable(gcm-step-replay step_replay.cpp)
-target_link_libraries(gcm-step-replay PRIVATE gcm::solver gcm::io fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(gcm-step-replay PRIVATE gcm::cli gcm::solver gcm::io fmt::fmt OpenMP::OpenMP_CXX
+                                              nlohmann_json::nlohmann_json)
 gcm_set_warnings(gcm-step-replay)
+target_include_directories(gcm-step-replay PRIVATE ${PROJECT_SOURCE_DIR}/apps)

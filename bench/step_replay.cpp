@@ -1,65 +1,136 @@
 // gcm-step-replay: repeats one load step of an existing run and reports what the solver
 // did, for tuning the equilibrium solver on the steps that matter (the jamming steps of
-// a 40,000-sphere run) without rerunning everything before them.
-//
-//   gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S]
-//                   [--to-density RHO] [--coupled-tangent on|off] [--neighbour-skin S]
-//                   [--strategy fire_newton|preconditioned_lbfgs] [--preconditioner NAME]
-//                   [--lbfgs-largest-move R] [--preconditioner-shift X]
-//
-// Reads the run's resolved config and frame STEP - 1, solves step STEP to the punch
-// position frame STEP has in run.json (or, when the run stopped before it, the one the
-// config's schedule gives; with --to-density, the one of relative density RHO, for
-// trying another schedule from the same frame), and prints the equilibrium summary:
-// Newton, CG, FIRE and fixed-point iterations, residual, seconds and a digest of the
-// result's bits (an A/B of two builds that should agree compares digests). --repeat K
-// solves it K times and prints the median time. --heartbeat S prints a line to stderr every S
-// seconds while a solve runs (a step at jamming can take an hour). Exit status 0 when
-// the step converged, 1 when not, 2 on bad input. --coupled-tangent overrides the run's
-// solver.coupled_tangent (the A/B of the nonlocal Newton model), --neighbour-skin its
-// solver.neighbour_skin (radii, in (0, 2]: the A/B of the skin on the same input),
-// --strategy, --preconditioner (cholesky, incomplete_cholesky, block_jacobi),
-// --lbfgs-largest-move and --preconditioner-shift (both in (0, 2]) the run's settings of
-// those names.
+// a 40,000-sphere run) without rerunning everything before them. `--help` lists the options.
+
 #include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "cli/number_option.hpp"
+#include "cli/program.hpp"
 #include "gcm/core/error.hpp"
 #include "gcm/core/packing.hpp"
+#include "gcm/io/config_io.hpp"
 #include "gcm/io/frame_io.hpp"
 #include "gcm/io/run_manifest.hpp"
 #include "gcm/solver/compaction.hpp"
+#include "wait_policy.hpp"
 
 namespace {
 
-int parse_count(std::string_view text, std::string_view what) {
-  int value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || value < 0) {
-    throw gcm::InputError(fmt::format("{}: expected a whole number >= 0, got '{}'", what, text));
-  }
-  return value;
+constexpr std::string_view kSynopsis =
+    R"(usage: gcm-step-replay RUN_DIR STEP [options]
+
+Reads the run's resolved config and frame STEP - 1, solves step STEP to the punch
+position frame STEP has in run.json (or, when the run stopped before it, the one the
+config's schedule gives; with --to-density, the one of relative density RHO, for
+trying another schedule from the same frame), and prints the equilibrium summary:
+force evaluations, Newton, CG, FIRE and fixed-point iterations, residual, seconds and
+a digest of the result's bits (an A/B of two builds that should agree compares
+digests). Exit status 0 when the step converged, 1 when not, 2 on bad input.
+)";
+
+constexpr std::string_view kEpilogue = R"(--set overrides any key of the run's config as its JSON path, e.g. --set
+solver.relaxation_target=1e-2 or --set solver.strategy=preconditioned_lbfgs; the value
+is read as JSON (a number, true/false) or else taken as a string, and the config is
+validated again. The named options above are shortcuts for solver keys.
+)";
+
+gcm::cli::CommandLine replay_command_line() {
+  return {.program = "gcm-step-replay",
+          .synopsis = kSynopsis,
+          .options = {{"--threads", "N", "threads of the solve (default 1)"},
+                      {"--repeat", "K", "solve K times and print the median time (default 1)"},
+                      {"--heartbeat", "S",
+                       "a line to stderr every S seconds while a solve runs\n"
+                       "(a step at jamming can take an hour)"},
+                      {"--to-density", "RHO", "solve to relative density RHO in (0, 2]"},
+                      {"--set", "KEY=VALUE", "override a config key (repeatable, below)"},
+                      {"--coupled-tangent", "on|off", "solver.coupled_tangent"},
+                      {"--neighbour-skin", "S", "solver.neighbour_skin, radii in (0, 2]"},
+                      {"--strategy", "NAME", "solver.strategy (fire_newton, preconditioned_lbfgs)"},
+                      {"--preconditioner", "NAME",
+                       "solver.preconditioner (cholesky, incomplete_cholesky,\nblock_jacobi)"},
+                      {"--lbfgs-largest-move", "R", "solver.lbfgs_largest_move in (0, 2]"},
+                      {"--preconditioner-shift", "X", "solver.preconditioner_shift in (0, 2]"}},
+          .epilogue = kEpilogue,
+          .help_column = 28,
+          .most_positionals = 2};
 }
 
-// A number in (0, 2] for `option` (what it is: `meaning`).
-double parse_in_range(std::string_view text, std::string_view option, std::string_view meaning) {
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || !(value > 0.0 && value <= 2.0)) {
-    throw gcm::InputError(
-        fmt::format("{}: expected {} in (0, 2], got '{}'", option, meaning, text));
+// The run's config with the --set overrides (and the shortcuts, as --set would give them)
+// applied and validated again by the config reader.
+gcm::SimulationConfig overridden(const gcm::SimulationConfig& config,
+                                 const std::vector<std::pair<std::string, std::string>>& sets) {
+  if (sets.empty()) return config;
+  nlohmann::json json = nlohmann::json::parse(gcm::io::config_to_json(config));
+  for (const auto& [key, text] : sets) {
+    nlohmann::json* node = &json;
+    std::string_view rest = key;
+    while (true) {
+      const std::size_t dot = rest.find('.');
+      const std::string part(rest.substr(0, dot));
+      if (part.empty()) throw gcm::cli::UsageError(fmt::format("--set: bad key '{}'", key));
+      if (dot == std::string_view::npos) {
+        (*node)[part] =
+            nlohmann::json::accept(text) ? nlohmann::json::parse(text) : nlohmann::json(text);
+        break;
+      }
+      node = &(*node)[part];
+      if (!node->is_object() && !node->is_null()) {
+        throw gcm::cli::UsageError(fmt::format("--set: '{}' is not an object", part));
+      }
+      rest.remove_prefix(dot + 1);
+    }
   }
-  return value;
+  return gcm::io::parse_config(json.dump(), std::filesystem::current_path(), "--set");
+}
+
+// The shortcut options as --set pairs, in the order given, then the --set ones.
+std::vector<std::pair<std::string, std::string>> overrides(const gcm::cli::Arguments& given) {
+  static const std::pair<std::string_view, std::string_view> kShortcuts[] = {
+      {"--coupled-tangent", "solver.coupled_tangent"},
+      {"--neighbour-skin", "solver.neighbour_skin"},
+      {"--strategy", "solver.strategy"},
+      {"--preconditioner", "solver.preconditioner"},
+      {"--lbfgs-largest-move", "solver.lbfgs_largest_move"},
+      {"--preconditioner-shift", "solver.preconditioner_shift"}};
+  std::vector<std::pair<std::string, std::string>> sets;
+  for (const auto& [name, value] : given.given()) {
+    if (name == "--set") {
+      const std::size_t equals = value.find('=');
+      if (equals == std::string::npos || equals == 0) {
+        throw gcm::cli::UsageError(fmt::format("--set: expected KEY=VALUE, got '{}'", value));
+      }
+      sets.emplace_back(value.substr(0, equals), value.substr(equals + 1));
+      continue;
+    }
+    for (const auto& [option, key] : kShortcuts) {
+      if (name != option) continue;
+      std::string json = value;
+      if (option == "--coupled-tangent") {
+        if (value != "on" && value != "off") {
+          throw gcm::cli::UsageError(
+              fmt::format("--coupled-tangent: expected on or off, got '{}'", value));
+        }
+        json = value == "on" ? "true" : "false";
+      } else if (option == "--neighbour-skin" || option == "--lbfgs-largest-move" ||
+                 option == "--preconditioner-shift") {
+        gcm::cli::parse_number<double>(option, value, 1e-300, 2.0, "a number in (0, 2]");
+      }
+      sets.emplace_back(key, json);
+    }
+  }
+  return sets;
 }
 
 // FNV-1a over the bits of the equilibrium positions, the contact forces and the punch
@@ -79,57 +150,28 @@ std::uint64_t digest(const gcm::Frame& frame, const gcm::solver::StepReport& rep
   return hash;
 }
 
-int run(int argc, char** argv) {
-  std::vector<std::string_view> positional;
-  int threads = 1, repeat = 1, heartbeat = 0;
-  double to_density = 0.0;                   // 0: the run's own step
-  int coupled_tangent = -1;                  // -1: the run's own setting
-  double skin = -1.0;                        // < 0: the run's own
-  std::string strategy, preconditioner;      // empty: the run's own
-  double largest_move = -1.0, shift = -1.0;  // < 0: the run's own
-  for (int k = 1; k < argc; ++k) {
-    const std::string_view arg = argv[k];
-    if (arg == "--to-density" && k + 1 < argc) {
-      to_density = parse_in_range(argv[++k], arg, "a relative density");
-    } else if (arg == "--neighbour-skin" && k + 1 < argc) {
-      skin = parse_in_range(argv[++k], arg, "a skin in radii");
-    } else if (arg == "--strategy" && k + 1 < argc) {
-      strategy = argv[++k];
-    } else if (arg == "--preconditioner" && k + 1 < argc) {
-      preconditioner = argv[++k];
-    } else if (arg == "--lbfgs-largest-move" && k + 1 < argc) {
-      largest_move = parse_in_range(argv[++k], arg, "a move in radii");
-    } else if (arg == "--preconditioner-shift" && k + 1 < argc) {
-      shift = parse_in_range(argv[++k], arg, "a relative shift");
-    } else if (arg == "--coupled-tangent" && k + 1 < argc) {
-      const std::string_view value = argv[++k];
-      if (value != "on" && value != "off") {
-        throw gcm::InputError(
-            fmt::format("--coupled-tangent: expected on or off, got '{}'", value));
-      }
-      coupled_tangent = value == "on" ? 1 : 0;
-    } else if ((arg == "--threads" || arg == "--repeat" || arg == "--heartbeat") && k + 1 < argc) {
-      (arg == "--threads"  ? threads
-       : arg == "--repeat" ? repeat
-                           : heartbeat) = parse_count(argv[++k], arg);
-    } else if (arg.starts_with("--")) {
-      throw gcm::InputError(fmt::format("unknown option '{}'", arg));
-    } else {
-      positional.push_back(arg);
-    }
+int replay(const gcm::cli::Arguments& given) {
+  if (given.positionals().size() != 2) {
+    throw gcm::cli::UsageError("expected RUN_DIR and STEP");
   }
-  if (positional.size() != 2 || repeat < 1) {
-    throw gcm::InputError(
-        "usage: gcm-step-replay RUN_DIR STEP [--threads N] [--repeat K] [--heartbeat S] "
-        "[--to-density RHO] [--coupled-tangent on|off] [--neighbour-skin S] "
-        "[--strategy fire_newton|preconditioned_lbfgs] [--preconditioner NAME] "
-        "[--lbfgs-largest-move R] [--preconditioner-shift X]");
-  }
-  const std::filesystem::path dir{std::string(positional[0])};
-  const int step = parse_count(positional[1], "STEP");
+  auto count = [&](std::string_view option, int fallback, int low) {
+    const std::optional<std::string> text = given.value(option);
+    return text ? gcm::cli::parse_number<int>(option, *text, low, 1 << 30,
+                                              fmt::format("a whole number >= {}", low))
+                : fallback;
+  };
+  const int threads = count("--threads", 1, 0), repeat = count("--repeat", 1, 1),
+            heartbeat = count("--heartbeat", 0, 0);
+  const std::optional<std::string> density_text = given.value("--to-density");
+  const double to_density =  // 0: the run's own step
+      density_text ? gcm::cli::parse_number<double>("--to-density", *density_text, 1e-300, 2.0,
+                                                    "a relative density in (0, 2]")
+                   : 0.0;
+  const std::filesystem::path dir{given.positionals()[0]};
+  const int step = gcm::cli::parse_number<int>("STEP", given.positionals()[1], 1, 1 << 30,
+                                               "a step >= 1 (step 0 is the bed)");
   const gcm::io::RunManifest manifest = gcm::io::read_run(dir);
-  const gcm::SimulationConfig& config = manifest.config;
-  if (step < 1) throw gcm::InputError("STEP must be >= 1 (step 0 is the bed)");
+  const gcm::SimulationConfig config = overridden(manifest.config, overrides(given));
 
   const gcm::Frame previous = gcm::io::read_frame(gcm::io::frame_path(dir, step - 1));
   double z_upper = 0.0;
@@ -160,13 +202,6 @@ int run(int argc, char** argv) {
   const auto law = gcm::solver::make_contact_law(config.law);
   gcm::EquilibriumOptions options = config.solver;
   options.threads = threads;
-  if (coupled_tangent >= 0) options.coupled_tangent = coupled_tangent == 1;
-  if (skin >= 0.0) options.neighbour_skin = skin;
-  if (!strategy.empty()) options.strategy = gcm::equilibrium_strategy_from_string(strategy);
-  if (!preconditioner.empty())
-    options.preconditioner = gcm::preconditioner_from_string(preconditioner);
-  if (largest_move > 0.0) options.lbfgs_largest_move = largest_move;
-  if (shift > 0.0) options.preconditioner_shift = shift;
   omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
 
   std::vector<double> seconds;
@@ -211,10 +246,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& error) {  // bad input, unreadable run or frame
-    fmt::print(stderr, "gcm-step-replay: {}\n", error.what());
-    return 2;
-  }
+  gcm::apps::use_passive_wait_policy(argv);
+  static const gcm::cli::CommandLine command_line = replay_command_line();
+  return gcm::cli::run_program(command_line, argc, argv, replay);
 }
