@@ -738,7 +738,7 @@ std::optional<EquilibriumSummary> FireNewton::accept_or_reject(const Eigen::Vect
 std::optional<EquilibriumSummary> FireNewton::after_step() {
   if (stalled_ >= kStallSteps && relaxation_budget_ > 0) {
     ++summary_.relaxation_phases;
-    if (!relax(Potential::hertz)) {
+    if (!relax(Potential::law)) {
       return finish(std::isfinite(summary_.max_net_force) ? Termination::no_nonlocal_equilibrium
                                                           : Termination::non_finite,
                     "relaxation failed: no nonlocal equilibrium or non-finite forces");

@@ -85,7 +85,7 @@ void evaluate_mechanics(const ContactNetwork& network, std::span<const double> n
     const int begin = first_offset[chunk * chunk_size];
     const int end = first_offset[std::min(particles, (chunk + 1) * chunk_size)];
     // The law's force over the chunk in one call (no virtual call per contact).
-    if (potential == Potential::hertz) {
+    if (potential == Potential::law) {
       sums.energy = normal.evaluate(coefficient, gap, gnl, begin, end, force_out, slope_out);
     } else {
       for (int c = begin; c < end; ++c) {

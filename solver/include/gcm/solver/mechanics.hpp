@@ -30,13 +30,13 @@ namespace gcm::solver {
 /// packing, and Newton converges quadratically only with it.
 enum class Stiffness { none, exact, convex, backbone };
 
-/// The contact energy. `hertz` is the law's (its NormalForce; for Hertz (2/5) n_H
+/// The contact energy. `law` is the contact law's own (its NormalForce; for Hertz (2/5) n_H
 /// delta^(5/2)). `harmonic`, (1/2) k delta^2 with k = the network's surrogate_stiffness,
 /// is a surrogate the solver relaxes (FIRE) to remove overlaps below jamming, where a
 /// packing without overlaps is the law's equilibrium too: its stiffness does not vanish at
 /// contact, so the overlaps go faster than on the law's energy. Only the relative size of
 /// k between contacts matters to the solver.
-enum class Potential { hertz, harmonic };
+enum class Potential { law, harmonic };
 
 struct Mechanics {
   std::vector<double> force;           ///< P per contact, N
@@ -67,7 +67,7 @@ std::vector<int> active_contact_counts(const ContactNetwork& network,
 /// gNL per contact). O(M), parallel, deterministic for any thread count.
 void evaluate_mechanics(const ContactNetwork& network, std::span<const double> nonlocal,
                         Stiffness stiffness, Mechanics& mechanics,
-                        Potential potential = Potential::hertz);
+                        Potential potential = Potential::law);
 
 /// y = H v for the energy Hessian H = -K (v, y of size 3N, particle-major). O(M).
 void apply_hessian(const ContactNetwork& network, const Mechanics& mechanics,
