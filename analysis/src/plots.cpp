@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string_view>
 
 #include "gcm/core/atomic_file.hpp"
@@ -82,7 +83,10 @@ class Plot {
     const auto* v = values.begin();
     if (values.size() >= 2 && std::isfinite(v[0]) && std::isfinite(v[1])) ++rows_.back();
   }
-  void setting(const std::string& line) { settings_ += line + "\n"; }
+  /// Adds lines before the plot command (an empty one adds nothing).
+  void setting(const std::string& line) {
+    if (!line.empty()) settings_ += line + "\n";
+  }
   /// Image width in pixels (a key outside the graph needs room).
   void width(int pixels) { width_ = pixels; }
   /// Adds a clause of the plot command; dropped when its block has no rows (gnuplot
@@ -159,6 +163,54 @@ std::vector<double> grid(double low, double high, int points = kCurvePoints) {
   return x;
 }
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// How far the drawn values reach along one axis (finite values only): the axis ranges
+// follow what a plot draws, never a fixed window.
+class Extent {
+ public:
+  void add(double v) {
+    if (!std::isfinite(v)) return;
+    low_ = std::min(low_, v);
+    high_ = std::max(high_, v);
+  }
+  /// For a log axis: values <= 0 are not drawn there.
+  void add_positive(double v) {
+    if (v > 0.0) add(v);
+  }
+  bool empty() const { return !(low_ <= high_); }
+  double low() const { return low_; }
+  double high() const { return high_; }
+
+ private:
+  double low_ = kInfinity;
+  double high_ = -kInfinity;
+};
+
+// "set Xrange [a:b]" of a linear axis: the extent widened by 3 % of its span on each side
+// (points on the border stay visible) and rounded outward to a tenth of the span's decade
+// (0.44 rather than 0.4417), then kept within [floor, ceiling] (e.g. 0 for a quantity that
+// cannot be negative). Empty for an empty extent (gnuplot's autoscale).
+std::string linear_range(std::string_view axis, const Extent& e, double floor = -kInfinity,
+                         double ceiling = kInfinity) {
+  if (e.empty()) return {};
+  double span = e.high() - e.low();
+  if (!(span > 0.0)) span = e.low() != 0.0 ? 0.1 * std::abs(e.low()) : 1.0;
+  const double step = std::pow(10.0, std::floor(std::log10(span)) - 1.0);
+  const double low = std::max(std::floor((e.low() - 0.03 * span) / step) * step, floor);
+  const double high = std::min(std::ceil((e.high() + 0.03 * span) / step) * step, ceiling);
+  return fmt::format("set {}range [{}:{}]", axis, num(low), num(high));
+}
+
+// "set Xrange [1eA:1eB]" of a log axis: the decades the extent (positive values) touches,
+// not one more (a value on a power of ten is the end of its decade).
+std::string log_range(std::string_view axis, const Extent& e) {
+  if (e.empty()) return {};
+  const int low = static_cast<int>(std::floor(std::log10(e.low()) + 1e-9));
+  const int high = std::max(static_cast<int>(std::ceil(std::log10(e.high()) - 1e-9)), low + 1);
+  return fmt::format("set {}range [1e{}:1e{}]", axis, low, high);
+}
+
 bool jammed(const RunAnalysis& run, std::size_t frame) {
   const std::vector<int>& w = run.laws.jammed.frames;
   return std::find(w.begin(), w.end(), static_cast<int>(frame)) != w.end();
@@ -184,6 +236,7 @@ Plot coordination_plot(const Report& report) {
   Plot plot("coordination", "Mechanical coordination number against relative density");
   plot.setting("set xlabel \"relative density ρ\"\nset ylabel \"Z̄ (bulk, rattlers included)\"");
   key_outside_for_several_runs(plot, report, 1350);
+  Extent x, y;
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     const RunAnalysis& run = report.runs[r];
     const int lc = static_cast<int>(r) + 1;
@@ -199,7 +252,12 @@ Plot coordination_plot(const Report& report) {
       for (std::size_t k = 0; k < run.frames.size(); ++k) {
         const FrameAnalysis& f = run.frames[k];
         const int which = !f.converged ? 2 : jammed(run, k) ? 0 : 1;
-        if (which == kind) plot.row({f.relative_density, f.coordination.mean});
+        if (which != kind) continue;
+        plot.row({f.relative_density, f.coordination.mean});
+        if (std::isfinite(f.coordination.mean)) {
+          x.add(f.relative_density);
+          y.add(f.coordination.mean);
+        }
       }
     }
     for (const Kind& kind : kinds) {
@@ -210,7 +268,10 @@ Plot coordination_plot(const Report& report) {
     const FitResult& fit = run.laws.coordination;
     if (fit.ok()) {
       const int curve = plot.block("rho Z_fit");
-      for (double x : grid(fit.value("rho_c"), max_density(run))) plot.row({x, shifted(fit, x)});
+      for (double rho : grid(fit.value("rho_c"), max_density(run))) {
+        plot.row({rho, shifted(fit, rho)});
+        y.add(shifted(fit, rho));
+      }
       plot.clause(curve,
                   fmt::format("using 1:2 with lines lw 2 lc {} title {}", lc,
                               gp_string(fmt::format("fit: ρ_c = {:.4f}, Z̄_c = {:.3f}, θ = {:.3f}",
@@ -218,6 +279,8 @@ Plot coordination_plot(const Report& report) {
                                                     fit.value("theta")))));
     }
   }
+  plot.setting(linear_range("x", x, 0.0));
+  plot.setting(linear_range("y", y, 0.0));
   return plot;
 }
 
@@ -225,6 +288,7 @@ Plot neighbours_plot(const Report& report) {
   Plot plot("neighbours", "Mean number of closest neighbours N̄ = Z̄/p against Z̄ (jammed frames)");
   plot.setting("set xlabel \"Z̄\"\nset ylabel \"N̄\"");
   key_outside_for_several_runs(plot, report, 1200);
+  Extent x, y;
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     const RunAnalysis& run = report.runs[r];
     const int lc = static_cast<int>(r) + 1;
@@ -235,19 +299,31 @@ Plot neighbours_plot(const Report& report) {
       if (!f.binomial.valid) continue;
       plot.row({f.coordination.mean, f.binomial.mean_neighbours, f.binomial.p});
       z_max = std::max(z_max, f.coordination.mean);
+      if (std::isfinite(f.binomial.mean_neighbours)) {
+        x.add(f.coordination.mean);
+        y.add(f.binomial.mean_neighbours);
+      }
     }
     plot.clause(data, fmt::format("using 1:2 with points pt 7 lc {} title {}", lc,
                                   gp_string(label(report, run))));
     const FitResult& fit = run.laws.neighbours;
     if (fit.ok()) {
       const int curve = plot.block("Z N_fit");
-      for (double x : grid(fit.value("Z_c"), z_max)) plot.row({x, shifted(fit, x)});
+      for (double z : grid(fit.value("Z_c"), z_max)) {
+        plot.row({z, shifted(fit, z)});
+        if (std::isfinite(shifted(fit, z))) {
+          x.add(z);
+          y.add(shifted(fit, z));
+        }
+      }
       plot.clause(curve,
                   fmt::format("using 1:2 with lines lw 2 lc {} title {}", lc,
                               gp_string(fmt::format("fit: N̄_c = {:.3f}, ε = {:.3f}",
                                                     fit.value("N_c"), fit.value("epsilon")))));
     }
   }
+  plot.setting(linear_range("x", x, 0.0));
+  plot.setting(linear_range("y", y, 0.0));
   return plot;
 }
 
@@ -258,10 +334,9 @@ Plot structure_plot(const Report& report) {
   Plot plot("structure", fmt::format("Crystal-like particles (q{}, {} neighbours) against "
                                      "relative density",
                                      order.degree, order.neighbours));
-  plot.setting(
-      "set xlabel \"relative density ρ\"\nset ylabel \"crystal-like fraction\"\n"
-      "set yrange [0:1]");
+  plot.setting("set xlabel \"relative density ρ\"\nset ylabel \"crystal-like fraction\"");
   key_outside_for_several_runs(plot, report, 1300);
+  Extent x, y;
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     const RunAnalysis& run = report.runs[r];
     const int lc = static_cast<int>(r) + 1;
@@ -270,12 +345,20 @@ Plot structure_plot(const Report& report) {
       if (!f.converged) continue;
       plot.row({f.relative_density, f.structure.crystal_fraction,
                 f.structure.boundary_crystal_fraction, f.structure.mean_bond_order});
+      for (double fraction :
+           {f.structure.crystal_fraction, f.structure.boundary_crystal_fraction}) {
+        if (!std::isfinite(fraction)) continue;
+        x.add(f.relative_density);
+        y.add(fraction);
+      }
     }
     plot.clause(data, fmt::format("using 1:2 with linespoints pt 7 lc {} title {}", lc,
                                   gp_string(label(report, run) + " (bulk)")));
     plot.clause(data, fmt::format("using 1:3 with linespoints pt 6 dt 2 lc {} title {}", lc,
                                   gp_string(label(report, run) + " (within Gap of a wall)")));
   }
+  plot.setting(linear_range("x", x, 0.0));
+  plot.setting(linear_range("y", y, 0.0, 1.0));
   return plot;
 }
 
@@ -285,6 +368,7 @@ Plot sensitivity_plot(const RunAnalysis& run, std::size_t r, bool eps) {
                         eps ? "ε_{tol} (Gap fixed)" : "Gap (ε_{tol} fixed)", label(run)));
   plot.setting("set xlabel \"relative density ρ\"\nset ylabel \"Z̄\"");
   if (run.frames.empty()) return plot;
+  Extent x, y;
   const auto& first =
       eps ? run.frames.front().sensitivity.eps_tol : run.frames.front().sensitivity.gap;
   for (std::size_t v = 0; v < first.size(); ++v) {
@@ -293,12 +377,18 @@ Plot sensitivity_plot(const RunAnalysis& run, std::size_t r, bool eps) {
       if (!f.converged) continue;
       const auto& points = eps ? f.sensitivity.eps_tol : f.sensitivity.gap;
       plot.row({f.relative_density, points[v].mean});
+      if (std::isfinite(points[v].mean)) {
+        x.add(f.relative_density);
+        y.add(points[v].mean);
+      }
     }
     const std::string title = eps ? fmt::format("ε_{{tol}} = {:g} %", first[v].value * 100.0)
                                   : fmt::format("Gap = {:g} R", first[v].value);
     plot.clause(data, fmt::format("using 1:2 with linespoints pt {} lc {} title \"{}\"",
                                   static_cast<int>(v) + 4, static_cast<int>(v) + 1, title));
   }
+  plot.setting(linear_range("x", x, 0.0));
+  plot.setting(linear_range("y", y, 0.0));
   return plot;
 }
 
@@ -310,6 +400,10 @@ Plot binomial_plot(const RunAnalysis& run, std::size_t r) {
       "set style fill transparent solid 0.35 noborder\nset boxwidth 0.4");
   std::vector<int> frames = representative_frames(run);
   if (frames.size() > 2) frames = {frames.front(), frames.back()};
+  // Z from the lowest to the highest value a box or the model shows (a model probability
+  // below 1e-3 is not seen on this axis), one unit beyond for the boxes' width.
+  constexpr double kVisible = 1e-3;
+  Extent z_shown, y;
   for (std::size_t q = 0; q < frames.size(); ++q) {
     const FrameAnalysis& f = run.frames[static_cast<std::size_t>(frames[q])];
     const int lc = static_cast<int>(q) + 1;
@@ -322,6 +416,14 @@ Plot binomial_plot(const RunAnalysis& run, std::size_t r) {
               : 0.0;
       const double pmf = z < f.binomial.pmf.size() ? f.binomial.pmf[z] : 0.0;
       plot.row({static_cast<double>(z), fraction, f.binomial.valid ? pmf : fitting::kNaN});
+      if (std::isfinite(fraction) && fraction > 0.0) {
+        z_shown.add(static_cast<double>(z));
+        y.add(fraction);
+      }
+      if (f.binomial.valid && pmf >= kVisible) {
+        z_shown.add(static_cast<double>(z));
+        y.add(pmf);
+      }
     }
     const double shift = q == 0 ? -0.2 : 0.2;
     plot.clause(data, fmt::format("using ($1 + {}):2 with boxes lc {} title {}", shift, lc,
@@ -334,8 +436,19 @@ Plot binomial_plot(const RunAnalysis& run, std::size_t r) {
                       gp_string(fmt::format("B({}, {:.4f})", f.binomial.trials, f.binomial.p))));
     }
   }
+  if (!z_shown.empty()) {
+    plot.setting(
+        fmt::format("set xrange [{}:{}]", num(z_shown.low() - 1.0), num(z_shown.high() + 1.0)));
+  }
+  y.add(0.0);
+  plot.setting(linear_range("y", y, 0.0));
   return plot;
 }
+
+// The log pressure plot leaves out the frames nearer rho_c than this: a rho_c held at a
+// frame's density (laws.hpp) puts that frame at rho - rho_c ~ 1e-9, and its one point
+// would stretch the axis over empty decades. The key counts the frames left out.
+constexpr double kLogDensityFloor = 1e-4;
 
 // Linear: pressure against rho, as in the paper. Log: against rho - rho_c on log-log axes,
 // where a power law is a straight line of slope beta (runs without rho_c are left out).
@@ -347,23 +460,47 @@ Plot pressure_plot(const Report& report, bool log) {
                      "set logscale xy\nset format x \"10^{%L}\"\nset format y \"10^{%L}\""
                    : "set xlabel \"relative density ρ\"\nset ylabel \"pressure (MPa)\"");
   key_outside_for_several_runs(plot, report, 1750);
+  // The log plot's axes span the decades of the points and of the curves over the
+  // points' densities; the linear plot's x the densities, its y from 0.
+  Extent x_extent, y_extent;
+  auto draw = [&](double x, double p) {
+    if (log && !(x > 0.0 && p > 0.0)) return;
+    if (!std::isfinite(x) || !std::isfinite(p)) return;
+    x_extent.add(x);
+    y_extent.add(p);
+  };
   for (std::size_t r = 0; r < report.runs.size(); ++r) {
     const RunAnalysis& run = report.runs[r];
     const int lc = static_cast<int>(r) + 1;
     const double rho_c = run.laws.coordination.value("rho_c");
     if (log && !std::isfinite(rho_c)) continue;
     const double shift = log ? rho_c : 0.0;
+    Extent run_x;  // this run's points, where its curves are drawn on the log plot
     for (bool punch : {true, false}) {
       const int data = plot.block(fmt::format("{} {}_MPa (converged frames)",
                                               log ? "rho-rho_c" : "rho", punch ? "punch" : "wall"));
+      int near_rho_c = 0;
       for (const FrameAnalysis& f : run.frames) {
         const double p = punch ? f.pressure.punch : f.pressure.die_wall;
         const double x = f.relative_density - shift;
-        if (f.converged && (!log || (p > 0.0 && x > 0.0))) plot.row({x, p / kMegapascal});
+        if (!f.converged || (log && !(p > 0.0 && x > 0.0))) continue;
+        if (log && x < kLogDensityFloor) {
+          ++near_rho_c;
+          continue;
+        }
+        plot.row({x, p / kMegapascal});
+        draw(x, p / kMegapascal);
+        run_x.add(x);
+      }
+      std::string title = fmt::format("{}, {}", punch ? "punch" : "wall", label(report, run));
+      if (near_rho_c > 0) {
+        title += fmt::format(
+            " ({} at ρ - ρ_c < {:g} not shown)",
+            near_rho_c == 1 ? std::string("1 frame") : fmt::format("{} frames", near_rho_c),
+            kLogDensityFloor);
       }
       plot.clause(data, fmt::format("using 1:2 with points pt {} lc {} title {}", punch ? 7 : 6, lc,
-                                    gp_string(fmt::format("{}, {}", punch ? "punch" : "wall",
-                                                          label(report, run)))));
+                                    gp_string(title)));
     }
     for (bool punch : {true, false}) {
       const FitResult& fit = punch ? run.laws.pressure_punch : run.laws.pressure_wall;
@@ -371,14 +508,22 @@ Plot pressure_plot(const Report& report, bool log) {
       const int curve = plot.block(log ? "rho-rho_c fit_MPa" : "rho fit_MPa");
       const double top = max_density(run);
       if (log) {
-        // Geometric spacing from 1e-5 above rho_c: the curve reaches the first frame.
+        // Geometric spacing over the run's points: the curve is compared where there is
+        // data (from far below the first point it only added empty decades).
+        if (run_x.empty()) continue;
+        const double low = run_x.low(), high = std::max(run_x.high(), top - rho_c);
         for (int k = 0; k <= kCurvePoints; ++k) {
-          const double x =
-              1e-5 * std::pow((top - rho_c) / 1e-5, k / static_cast<double>(kCurvePoints));
-          plot.row({x, pressure_model(run, fit, rho_c + x) / kMegapascal});
+          const double x = low * std::pow(high / low, k / static_cast<double>(kCurvePoints));
+          const double p = pressure_model(run, fit, rho_c + x) / kMegapascal;
+          plot.row({x, p});
+          draw(x, p);
         }
       } else {
-        for (double x : grid(rho_c, top)) plot.row({x, pressure_model(run, fit, x) / kMegapascal});
+        for (double x : grid(rho_c, top)) {
+          const double p = pressure_model(run, fit, x) / kMegapascal;
+          plot.row({x, p});
+          draw(x, p);
+        }
       }
       std::string title = fmt::format("fit: K_H = {:.4g} MPa, β_H = {:.4g}",
                                       fit.value("K_H") / kMegapascal, fit.value("beta_H"));
@@ -389,6 +534,14 @@ Plot pressure_plot(const Report& report, bool log) {
       plot.clause(curve, fmt::format("using 1:2 with lines lw 2 dt {} lc {} title {}",
                                      punch ? 1 : 2, lc, gp_string(title)));
     }
+  }
+  if (log) {
+    plot.setting(log_range("x", x_extent));
+    plot.setting(log_range("y", y_extent));
+  } else {
+    y_extent.add(0.0);
+    plot.setting(linear_range("x", x_extent, 0.0));
+    plot.setting(linear_range("y", y_extent, 0.0));
   }
   return plot;
 }
@@ -405,7 +558,7 @@ Plot distribution_plot(const RunAnalysis& run, std::size_t r, bool pp, bool forc
   if (forces) {
     plot.setting(
         "set xlabel \"f̄ = f / f_{av}\"\nset ylabel \"P(f̄)\"\nset logscale y\n"
-        "set yrange [1e-4:30]\nset format y \"10^{%L}\"\nset key top right");
+        "set format y \"10^{%L}\"\nset key top right");
   } else {
     plot.setting(
         "set xlabel \"ā = a / a_{av}\"\nset ylabel \"P(ā)\"\n"
@@ -413,6 +566,10 @@ Plot distribution_plot(const RunAnalysis& run, std::size_t r, bool pp, bool forc
     plot.width(1250);
   }
   double x_max = 0.0;
+  // The axes span the histograms' nonzero bins (edges, and densities: the decades of
+  // P(f), from 0 for P(a)); the curves are drawn over them, not fitted into them.
+  Extent x, y;
+  if (!forces) y.add(0.0);
   for (int k : representative_frames(run)) {
     const FrameAnalysis& f = run.frames[static_cast<std::size_t>(k)];
     const NetworkAnalysis& n = pp ? f.pp : f.pw;
@@ -423,6 +580,9 @@ Plot distribution_plot(const RunAnalysis& run, std::size_t r, bool pp, bool forc
       if (h.counts[static_cast<std::size_t>(b)] == 0) continue;
       plot.row({h.centre(b), h.density[static_cast<std::size_t>(b)],
                 static_cast<double>(h.counts[static_cast<std::size_t>(b)])});
+      x.add(b * h.bin_width);
+      x.add((b + 1) * h.bin_width);
+      y.add_positive(h.density[static_cast<std::size_t>(b)]);
     }
     const int colour = data / 2 + 1;
     plot.clause(data, fmt::format("using 1:2 with points pt {} lc {} title {}", pp ? 6 : 4, colour,
@@ -431,8 +591,8 @@ Plot distribution_plot(const RunAnalysis& run, std::size_t r, bool pp, bool forc
     const double top = h.bins() * h.bin_width;
     x_max = std::max(x_max, top);
     const int curve = plot.block("x likelihood_fit histogram_lsq_fit");
-    for (double x : grid(0.0, top)) {
-      plot.row({x, fitted_density(fit, x), fitted_histogram_density(fit, x)});
+    for (double v : grid(0.0, top)) {
+      plot.row({v, fitted_density(fit, v), fitted_histogram_density(fit, v)});
     }
     if (fit.likelihood.ok()) {
       const ShapeParameters s = shape_parameters(fit.form, fit.likelihood.values());
@@ -444,11 +604,13 @@ Plot distribution_plot(const RunAnalysis& run, std::size_t r, bool pp, bool forc
   }
   if (forces && !pp && x_max > 0.0) {
     const int data = plot.block("f Mueth_1998");
-    for (double x : grid(0.0, x_max)) plot.row({x, mueth(x)});
+    for (double v : grid(0.0, x_max)) plot.row({v, mueth(v)});
     plot.clause(data,
                 "using 1:2 with lines lw 2 dt 3 lc rgb \"black\" title "
                 "\"Mueth et al. 1998: 3.0 (1 - 0.75 e^{-f^2}) e^{-1.5 f}\"");
   }
+  plot.setting(linear_range("x", x, 0.0));
+  plot.setting(forces ? log_range("y", y) : linear_range("y", y, 0.0));
   return plot;
 }
 
@@ -469,6 +631,10 @@ Plot parameters_plot(const RunAnalysis& run, std::size_t r) {
                            {true, "gamma", "γ_{PP}", 5},
                            {false, "alpha", "α_{PW}", 6},
                            {false, "lambda", "λ_{PW}", 4}};
+  // y spans the estimates and their intervals, an interval cut at twice the largest
+  // estimate (a poorly determined one runs off the graph rather than flattening the rest);
+  // every parameter is positive, so y starts at 0 at the lowest.
+  Extent x, estimates, intervals;
   for (std::size_t s = 0; s < std::size(series); ++s) {
     const Series& one = series[s];
     const int data = plot.block(fmt::format("rho {} ci95_low ci95_high ({} likelihood fit)",
@@ -482,6 +648,12 @@ Plot parameters_plot(const RunAnalysis& run, std::size_t r) {
       const double low = std::isfinite(p->ci95_low) ? p->ci95_low : p->value;
       const double high = std::isfinite(p->ci95_high) ? p->ci95_high : p->value;
       plot.row({f.relative_density, p->value, low, high});
+      if (std::isfinite(p->value)) {
+        x.add(f.relative_density);
+        estimates.add(p->value);
+        intervals.add(low);
+        intervals.add(high);
+      }
     }
     plot.clause(data, fmt::format("using 1:2:3:4 with yerrorbars pt {} lc {} title \"{}\"",
                                   one.point_type, s + 1, one.title));
@@ -489,12 +661,25 @@ Plot parameters_plot(const RunAnalysis& run, std::size_t r) {
   const FitResult& law = run.laws.alpha_pp;
   if (law.ok()) {
     const int curve = plot.block("rho alpha_pp_law");
-    for (double x : grid(law.value("rho_c"), max_density(run))) plot.row({x, shifted(law, x)});
+    for (double rho : grid(law.value("rho_c"), max_density(run))) {
+      plot.row({rho, shifted(law, rho)});
+      if (std::isfinite(shifted(law, rho))) {
+        x.add(rho);
+        estimates.add(shifted(law, rho));
+      }
+    }
     plot.clause(curve,
                 fmt::format("using 1:2 with lines lw 2 lc 1 title {}",
                             gp_string(fmt::format("α_{{PP}} - 1 = {:.3f} (ρ - ρ_c)^{{{:.3f}}}",
                                                   law.value("A"), law.value("kappa")))));
   }
+  Extent y = estimates;
+  if (!estimates.empty()) {
+    y.add(std::max(intervals.low(), 0.0));
+    y.add(std::min(intervals.high(), 2.0 * estimates.high()));
+  }
+  plot.setting(linear_range("x", x, 0.0));
+  plot.setting(linear_range("y", y, 0.0));
   return plot;
 }
 

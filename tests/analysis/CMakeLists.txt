@@ -6,6 +6,7 @@ gcm_add_test(gcm_analysis_tests
     distribution_fit_test.cpp
     ensemble_test.cpp
     laws_test.cpp
+    plots_test.cpp
     pressure_network_test.cpp
     report_test.cpp
     run_analysis_test.cpp
