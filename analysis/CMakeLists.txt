@@ -10,6 +10,7 @@ gcm_add_module(analysis
     src/contact_network.cpp
     src/coordination.cpp
     src/distribution_fit.cpp
+    src/force_chains.cpp
     src/ensemble.cpp
     src/frame_analysis.cpp
     src/histogram.cpp

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
@@ -51,6 +52,20 @@ void material_means(RunAnalysis& run) {
   run.hertz_stiffness_estimate = run.plane_strain_modulus / (2.0 * std::numbers::pi);
 }
 
+// The order in which frames are preferred for the force-chain plot: converged first,
+// then nearer the target density, then earlier.
+struct ChainsPreference {
+  bool unconverged = true;
+  double distance = std::numeric_limits<double>::infinity();
+  int frame = std::numeric_limits<int>::max();
+
+  bool operator<(const ChainsPreference& other) const {
+    if (unconverged != other.unconverged) return !unconverged;
+    if (distance != other.distance) return distance < other.distance;
+    return frame < other.frame;
+  }
+};
+
 }  // namespace
 
 std::string to_string(RunRole role) {
@@ -81,6 +96,7 @@ RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
   std::mutex mutex;  // guards error, done and the progress callback
   std::exception_ptr error;
   int done = 0;
+  ChainsPreference chosen;  // guarded by mutex, like run.force_chains
   const std::size_t materials = run.info.materials.size();
   auto work = [&] {
     while (!stop.load()) {
@@ -94,8 +110,17 @@ RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
               fmt::format("frame step {}: material index {} has no material in the run ({} listed)",
                           a.step, a.material_counts.size() - 1, materials));
         }
+        const ChainsPreference preference{
+            .unconverged = !a.converged,
+            .distance = std::abs(a.relative_density - options.chains_density),
+            .frame = k};
         run.frames[static_cast<std::size_t>(k)] = std::move(a);
         const std::lock_guard lock(mutex);
+        if (preference < chosen) {
+          chosen = preference;
+          run.force_chains = force_chains(frame);
+          run.force_chains.frame = k;
+        }
         ++done;
         if (progress) {
           const FrameAnalysis& f = run.frames[static_cast<std::size_t>(k)];
@@ -123,6 +148,12 @@ RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
     work();
   }
   if (error) std::rethrow_exception(error);
+  run.force_chains.target_density = options.chains_density;
+  for (const FrameAnalysis& f : run.frames) {
+    if (!(run.force_chains.max_density >= f.relative_density)) {
+      run.force_chains.max_density = f.relative_density;
+    }
+  }
   material_means(run);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;

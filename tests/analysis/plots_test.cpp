@@ -1,5 +1,6 @@
 // The plot scripts on small hand-made reports: the axis ranges follow the data they draw
-// (written as explicit set xrange/yrange).
+// (written as explicit set xrange/yrange); the strong force network of a hand-made frame
+// and of a run's chosen frame.
 #include "gcm/analysis/plots.hpp"
 
 #include <fmt/format.h>
@@ -9,9 +10,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "gcm/analysis/force_chains.hpp"
 #include "gcm/analysis/report.hpp"
 #include "synthetic_frames.hpp"
 
@@ -173,6 +177,105 @@ TEST(PlotRanges, PressureLogCurvesStayOverThePoints) {
   EXPECT_LE(y_low, static_cast<int>(std::floor(std::log10(p_low)))) << gp;
   EXPECT_LE(y_high, static_cast<int>(std::ceil(std::log10(p_high))) + 1) << gp;
   EXPECT_GE(y_high, static_cast<int>(std::ceil(std::log10(p_high)))) << gp;
+}
+
+// Four spheres in a die of radius 10 m, height 20 m (units are the test's), five contacts
+// of mean force 6.4 N: three carry more (a pair, the lower punch, the die wall), two less
+// (a pair, the upper punch).
+//
+//   c  contact      P     strong  segment
+//   0  (0,1)        7     yes     (0,0,1) -> (0,0,3)
+//   1  (1,2)        1     no
+//   2  (0,lower)    14    yes     (0,0,1) -> (0,0,0)
+//   3  (3,die)      8     yes     (5.4,7.2,19) -> (6,8,19)  (r = 9 -> 10)
+//   4  (3,upper)    2     no
+Frame chains_frame() {
+  Frame frame;
+  frame.step = 7;
+  frame.relative_density = 0.8;
+  frame.converged = true;
+  frame.law = "hertz";
+  frame.die = Die{.radius = 10.0, .z_lower = 0.0, .z_upper = 20.0};
+  Packing& p = frame.packing;
+  p.materials = {{.young_modulus = 7e9, .poisson_ratio = 0.35}};
+  p.positions.resize(3, 4);
+  p.positions.col(0) << 0, 0, 1;
+  p.positions.col(1) << 0, 0, 3;
+  p.positions.col(2) << 2, 0, 3;
+  p.positions.col(3) << 5.4, 7.2, 19;
+  p.radii = Eigen::VectorXd::Ones(4);
+  p.material.assign(4, 0);
+  ContactSet& c = frame.contacts;
+  c.push_back(0, 1, 0.01, 0.0, 7.0, 0.1);
+  c.push_back(1, 2, 0.01, 0.0, 1.0, 0.1);
+  c.push_back(0, kLowerPunch, 0.01, 0.0, 14.0, 0.1);
+  c.push_back(3, kDieWall, 0.01, 0.0, 8.0, 0.1);
+  c.push_back(3, kUpperPunch, 0.01, 0.0, 2.0, 0.1);
+  return frame;
+}
+
+using Segment = std::vector<double>;  // x0 y0 z0 x1 y1 z1
+
+std::map<std::pair<int, int>, Segment> expected_strong() {
+  return {{{0, 1}, {0, 0, 1, 0, 0, 3}},
+          {{0, kLowerPunch}, {0, 0, 1, 0, 0, 0}},
+          {{3, kDieWall}, {5.4, 7.2, 19, 6, 8, 19}}};
+}
+
+TEST(ForceChains, StrongContactsOfAHandFrameAreSegmentsToTheirPartners) {
+  const ForceChains chains = force_chains(chains_frame());
+  EXPECT_EQ(chains.step, 7);
+  EXPECT_DOUBLE_EQ(chains.relative_density, 0.8);
+  EXPECT_EQ(chains.contacts, 5);
+  EXPECT_DOUBLE_EQ(chains.mean_force, 6.4);
+  const auto expected = expected_strong();
+  ASSERT_EQ(chains.segments.size(), expected.size());
+  const double forces[] = {7.0, 14.0, 8.0};  // contact order
+  for (std::size_t s = 0; s < chains.segments.size(); ++s) {
+    const ChainSegment& one = chains.segments[s];
+    EXPECT_DOUBLE_EQ(one.force, forces[s]);
+    const auto found = expected.find({one.i, one.j});
+    ASSERT_NE(found, expected.end()) << one.i << " " << one.j;
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(one.from[static_cast<std::size_t>(d)], found->second[static_cast<std::size_t>(d)],
+                  1e-12);
+      EXPECT_NEAR(one.to[static_cast<std::size_t>(d)],
+                  found->second[static_cast<std::size_t>(d + 3)], 1e-12);
+    }
+  }
+}
+
+// analyze_run keeps the converged frame nearest options.chains_density, the densest when
+// the run stays below it, whatever the threads.
+TEST(ForceChains, TheRunKeepsTheConvergedFrameNearestTheDensity) {
+  const testing::LatticeBed bed{.die_radius_radii = 8.0, .layers = 8};
+  const std::vector<double> rho{0.6, 0.79, 0.83, 0.9};
+  const RunInfo info{.path = "runs/chains", .law = "hertz", .materials = {bed.material}};
+  auto load = [&](int k) {
+    // 0.79 is nearest 0.8 but did not converge.
+    return testing::lattice_frame(bed, testing::SyntheticLaws{}, rho[static_cast<std::size_t>(k)],
+                                  10 + k, 11, k != 1);
+  };
+  for (int threads : {1, 2}) {
+    AnalysisOptions options;
+    options.fit_distributions = false;
+    options.threads = threads;
+    const RunAnalysis near = analyze_run(info, 4, load, options);
+    EXPECT_EQ(near.force_chains.frame, 2) << threads;
+    EXPECT_EQ(near.force_chains.step, 12);
+    EXPECT_DOUBLE_EQ(near.force_chains.target_density, 0.8);
+    EXPECT_DOUBLE_EQ(near.force_chains.max_density, 0.9);
+    EXPECT_FALSE(near.force_chains.segments.empty());
+    options.chains_density = 0.95;
+    const RunAnalysis beyond = analyze_run(info, 4, load, options);
+    EXPECT_EQ(beyond.force_chains.frame, 3) << threads;
+    const ForceChains expected = force_chains(load(3));
+    EXPECT_EQ(beyond.force_chains.segments.size(), expected.segments.size());
+    EXPECT_DOUBLE_EQ(beyond.force_chains.mean_force, expected.mean_force);
+  }
+  AnalysisOptions bad;
+  bad.chains_density = 0.0;
+  EXPECT_NE(bad.validate().find("chains_density"), std::string::npos);
 }
 
 }  // namespace

@@ -46,6 +46,11 @@ struct AnalysisOptions {
   /// crystal-like criterion.
   BondOrderOptions bond_order{};
 
+  /// The relative density of the force-chain plot (force_chains.hpp, plots.hpp): the
+  /// converged frame nearest it, the densest one when the run stays below it. The paper's
+  /// force-network figure shows 0.60, 0.67, 0.80 and 0.90. (0, 2]
+  double chains_density = 0.8;
+
   /// Worker threads for the per-frame statistics; 0 = all cores. [0, 1024]
   int threads = 0;
 

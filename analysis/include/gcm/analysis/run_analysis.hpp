@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "gcm/analysis/force_chains.hpp"
 #include "gcm/analysis/frame_analysis.hpp"
 #include "gcm/analysis/jamming.hpp"
 #include "gcm/analysis/options.hpp"
@@ -71,6 +72,10 @@ struct RunAnalysis {
   double plane_strain_modulus = 0.0;
   double hertz_stiffness_estimate = 0.0;
   RunLaws laws{};
+  /// The strong force network of one frame, for the force-chain plot: the converged
+  /// frame nearest options.chains_density (the nearest frame of all when none
+  /// converged; the densest when the run stays below it). Not part of report.json.
+  ForceChains force_chains{};
   double seconds = 0.0;  ///< wall time of the per-frame statistics
 
   int unconverged_frames() const;
@@ -93,8 +98,10 @@ struct FrameProgress {
 using FrameLoader = std::function<Frame(int index)>;
 
 /// Loads and analyses frame 0 ... frame_count - 1 on options.threads workers (0 = all
-/// cores). Throws std::invalid_argument for invalid options, a frame whose material index
-/// has no entry in info.materials, and whatever the loader throws.
+/// cores), and keeps the strong network of the frame for RunAnalysis::force_chains (the
+/// same whatever the threads: ties in density go to the earlier frame). Throws
+/// std::invalid_argument for invalid options, a frame whose material index has no entry in
+/// info.materials, and whatever the loader throws.
 RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
                         const AnalysisOptions& options,
                         const std::function<void(const FrameProgress&)>& progress = {});
