@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <string_view>
 
 #include "gcm/core/atomic_file.hpp"
@@ -89,6 +90,8 @@ class Plot {
   }
   /// Image width in pixels (a key outside the graph needs room).
   void width(int pixels) { width_ = pixels; }
+  /// Plots with splot (three columns of coordinates) instead of plot.
+  void three_d() { command_ = "splot "; }
   /// Adds a clause of the plot command; dropped when its block has no rows (gnuplot
   /// refuses to plot an empty block).
   void clause(int index, const std::string& spec) {
@@ -112,7 +115,7 @@ class Plot {
         "set title {}\nset key top left box opaque\nset grid\n",
         title_, name_, name_, png_terminal, width_, name_, gp_string(title_));
     s += settings_;
-    s += "plot ";
+    s += command_;
     for (std::size_t k = 0; k < clauses_.size(); ++k) {
       if (k > 0) s += ", \\\n     ";
       s += clauses_[k];
@@ -134,6 +137,7 @@ class Plot {
   }
 
   std::vector<std::string> clauses_;
+  std::string command_ = "plot ";
   std::vector<int> rows_;  // plottable rows per block
   bool written_ = true;    // the current block has a data line
   int width_ = 900;
@@ -683,6 +687,87 @@ Plot parameters_plot(const RunAnalysis& run, std::size_t r) {
   return plot;
 }
 
+// The strong force network of the run's chosen frame (RunAnalysis::force_chains) in 3D,
+// mm: each contact above the frame's mean force a segment between the two centres (a wall
+// contact: to its point on the wall), coloured by f / f_mean and drawn thicker in four
+// classes of it, inside the outline of the die. The axes are the die's.
+Plot force_chains_plot(const RunAnalysis& run, std::size_t r) {
+  const ForceChains& c = run.force_chains;
+  std::string at = fmt::format("ρ = {:.4f}, step {}", c.relative_density, c.step);
+  if (c.max_density < c.target_density) {
+    at += fmt::format(", the densest frame (the run does not reach ρ = {:g})", c.target_density);
+  }
+  if (!c.converged) at += ", not converged";
+  Plot plot(fmt::format("force_chains_run{}", r),
+            fmt::format("Strong force network at {} ({})", at, label(run)));
+  if (c.frame < 0 || !std::isfinite(c.mean_force)) return plot;
+  plot.three_d();
+  plot.width(1100);
+  constexpr double kMillimetre = 1e3;
+  const Die& die = c.die;
+  double top_ratio = 1.0;
+  for (const ChainSegment& s : c.segments) top_ratio = std::max(top_ratio, s.force / c.mean_force);
+  plot.setting(fmt::format(
+      "set xlabel \"x (mm)\"\nset ylabel \"y (mm)\"\nset zlabel \"z (mm)\" rotate parallel\n"
+      "set view 62, 30, 1.3\nset view equal xyz\nset xyplane 0\nset key outside right top box\n"
+      "set palette defined (0 \"#2c7bb6\", 1 \"#abd9e9\", 2 \"#fdae61\", 3 \"#d7191c\")\n"
+      "set cblabel \"f / f_{{mean}}\"\n"
+      "set label 1 \"{} of {} contacts above f_{{mean}} = {:.4g} N (the frame's mean)\" at screen "
+      "0.5, 0.04 center\n"
+      "set cbrange [1:{}]\nset xrange [{}:{}]\nset yrange [{}:{}]\nset zrange [{}:{}]",
+      c.segments.size(), c.contacts, c.mean_force, num(top_ratio), num(-die.radius * kMillimetre),
+      num(die.radius * kMillimetre), num(-die.radius * kMillimetre), num(die.radius * kMillimetre),
+      num(die.z_lower * kMillimetre), num(die.z_upper * kMillimetre)));
+  struct Class {
+    double low, high, line_width;
+  };
+  const Class classes[] = {
+      {1.0, 2.0, 1.0}, {2.0, 3.0, 2.0}, {3.0, 5.0, 3.0}, {5.0, kInfinity, 4.5}};
+  for (const Class& one : classes) {
+    const int data = plot.block(
+        "x0_mm y0_mm z0_mm x1_mm y1_mm z1_mm force_over_mean force_N i j (j < 0: a wall, -1 lower "
+        "punch, -2 upper punch, -3 die wall)");
+    int count = 0;
+    for (const ChainSegment& s : c.segments) {
+      const double ratio = s.force / c.mean_force;
+      if (!(ratio > one.low && ratio <= one.high)) continue;
+      plot.row({s.from[0] * kMillimetre, s.from[1] * kMillimetre, s.from[2] * kMillimetre,
+                s.to[0] * kMillimetre, s.to[1] * kMillimetre, s.to[2] * kMillimetre, ratio, s.force,
+                static_cast<double>(s.i), static_cast<double>(s.j)});
+      ++count;
+    }
+    const std::string range = std::isfinite(one.high)
+                                  ? fmt::format("({:g}, {:g}]", one.low, one.high)
+                                  : fmt::format("> {:g}", one.low);
+    plot.clause(data, fmt::format("using 1:2:3:($4-$1):($5-$2):($6-$3):7 with vectors nohead lw {} "
+                                  "lc palette title \"f / f_{{mean}} in {}: {}\"",
+                                  one.line_width, range, count));
+  }
+  // The die: its two rims and four generatrices.
+  const int outline = plot.block("x0_mm y0_mm z0_mm x1_mm y1_mm z1_mm (die outline)");
+  constexpr int kRim = 96;
+  const double radius = die.radius * kMillimetre;
+  for (double z : {die.z_lower * kMillimetre, die.z_upper * kMillimetre}) {
+    for (int k = 0; k < kRim; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kRim,
+                   b = 2.0 * std::numbers::pi * (k + 1) / kRim;
+      plot.row({radius * std::cos(a), radius * std::sin(a), z, radius * std::cos(b),
+                radius * std::sin(b), z});
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    const double a = std::numbers::pi / 2.0 * k;
+    plot.row({radius * std::cos(a), radius * std::sin(a), die.z_lower * kMillimetre,
+              radius * std::cos(a), radius * std::sin(a), die.z_upper * kMillimetre});
+  }
+  if (!plot.empty()) {
+    plot.clause(outline,
+                "using 1:2:3:($4-$1):($5-$2):($6-$3) with vectors nohead lw 1 lc rgb \"gray70\" "
+                "title \"die\"");
+  }
+  return plot;
+}
+
 // fork + exec in `dir`, stderr to `error_file`; returns the exit status (-1: not run).
 int run_in(const std::filesystem::path& dir, const std::vector<std::string>& argv,
            const std::filesystem::path& error_file) {
@@ -782,6 +867,7 @@ std::vector<std::string> write_plot_scripts(const Report& report, const std::fil
       plots.push_back(distribution_plot(run, r, pp, false));
     }
     plots.push_back(parameters_plot(run, r));
+    plots.push_back(force_chains_plot(run, r));
   }
   std::vector<std::string> names;
   for (Plot& plot : plots) {

@@ -1,5 +1,5 @@
 // gcm-analyze RUN_DIR... --out DIR [--eps-tol X] [--gap-radii K] [--hertz-reference RUN_DIR]
-//             [--threads N] [--no-plots] [--quiet]
+//             [--chains-density RHO] [--threads N] [--no-plots] [--quiet]
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -26,7 +26,8 @@ namespace analysis = gcm::analysis;
 
 constexpr std::string_view kSynopsis =
     R"(usage: gcm-analyze RUN_DIR... --out DIR [--eps-tol X] [--gap-radii K]
-                   [--hertz-reference RUN_DIR] [--threads N] [--no-plots] [--quiet]
+                   [--hertz-reference RUN_DIR] [--chains-density RHO] [--threads N]
+                   [--no-plots] [--quiet]
 
 Turns compaction runs (directories written by gcm-simulate) into the statistics and
 fitted laws of the paper: coordination number and its binomial model, punch and wall
@@ -53,6 +54,10 @@ const gcm::cli::CommandLine kCommandLine{
                  "Hertz run whose K_H, beta_H the nonlocal pressure fits of the\n"
                  "same Poisson ratio hold (repeatable); without one, a Hertz\n"
                  "RUN_DIR of the same nu is used, else K_H, beta_H are fitted free"},
+                {"--chains-density", "RHO",
+                 "plot the strong force network (contacts above the mean force)\n"
+                 "of the converged frame nearest this relative density, the\n"
+                 "densest when the run stays below it (default 0.8)"},
                 {"--threads", "N",
                  "worker threads for the per-frame statistics (default: all cores)"},
                 {"--no-plots", "", "write report and tables only"},
@@ -90,6 +95,9 @@ Request read_request(const gcm::cli::Arguments& arguments) {
   if (const auto text = arguments.value("--gap-radii")) {
     options.gap_radii = parse_real("--gap-radii", *text);
   }
+  if (const auto text = arguments.value("--chains-density")) {
+    options.chains_density = parse_real("--chains-density", *text);
+  }
   if (const auto text = arguments.value("--threads")) {
     options.threads =
         gcm::cli::parse_number("--threads", *text, 1, 1024, "a whole number from 1 to 1024");
@@ -99,9 +107,12 @@ Request read_request(const gcm::cli::Arguments& arguments) {
   if (request.run_dirs.empty()) throw gcm::cli::UsageError("at least one RUN_DIR is required");
   if (request.out.empty()) throw gcm::cli::UsageError("--out DIR is required");
   if (std::string bad = options.validate(); !bad.empty()) {
-    // The two options a user can set map to these fields.
+    // The options a user can set map to these fields.
     if (bad.starts_with("eps_tol")) bad = fmt::format("--eps-tol: {}", bad.substr(8));
     if (bad.starts_with("gap_radii")) bad = fmt::format("--gap-radii: {}", bad.substr(10));
+    if (bad.starts_with("chains_density")) {
+      bad = fmt::format("--chains-density: {}", bad.substr(15));
+    }
     throw gcm::cli::UsageError(bad);
   }
   return request;

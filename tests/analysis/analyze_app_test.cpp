@@ -374,5 +374,42 @@ TEST(AnalyzeApp, CommandLineErrorsAndReferences) {
   EXPECT_EQ(analyze("--help", scratch.path()).status, 0);
 }
 
+// --chains-density picks the frame of the force-chain plot: the converged frame nearest
+// it (0.70 did not converge: 0.65 is nearer than 0.80), the densest when the run stays
+// below it, and the title says which.
+TEST(AnalyzeApp, ChainsDensityChoosesTheForceChainFrame) {
+  Scratch scratch;
+  const fs::path run = write_run(scratch.path() / "run");
+  auto title = [&](const std::string& option, const fs::path& out) {
+    const Outcome o =
+        analyze(quote(run.string()) + " --out " + quote(out.string()) + " --quiet" + option,
+                scratch.path(), "PATH=/nonexistent");
+    EXPECT_EQ(o.status, 0) << o.err;
+    std::ifstream in(out / "plots" / "force_chains_run0.gp");
+    std::string first;
+    std::getline(in, first);
+    return first;
+  };
+  const std::string seventy = title(" --chains-density 0.7", scratch.path() / "a");
+  EXPECT_NE(seventy.find("at ρ = 0.6500, step 2 ("), std::string::npos) << seventy;
+  const std::string beyond = title(" --chains-density 0.95", scratch.path() / "b");
+  EXPECT_NE(beyond.find("at ρ = 0.9000, step 5, the densest frame (the run does not reach ρ = "
+                        "0.95)"),
+            std::string::npos)
+      << beyond;
+  const std::string standard = title("", scratch.path() / "c");
+  EXPECT_NE(standard.find("at ρ = 0.8000, step 4 ("), std::string::npos) << standard;
+  // The option is a plot's: not among report.json's parameters.
+  const Json a = read_json(scratch.path() / "a" / "report.json");
+  EXPECT_EQ(a["parameters"], read_json(scratch.path() / "c" / "report.json")["parameters"]);
+  EXPECT_FALSE(a["parameters"].contains("chains_density"));
+  const Outcome bad =
+      analyze(quote(run.string()) + " --out " + quote((scratch.path() / "d").string()) +
+                  " --quiet --no-plots --chains-density 3",
+              scratch.path());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--chains-density: must be in (0, 2]"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace gcm

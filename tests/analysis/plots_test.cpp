@@ -1,6 +1,6 @@
 // The plot scripts on small hand-made reports: the axis ranges follow the data they draw
-// (written as explicit set xrange/yrange); the strong force network of a hand-made frame
-// and of a run's chosen frame.
+// (written as explicit set xrange/yrange), and the force-chain plot lists exactly the
+// strong contacts of its frame with their endpoints.
 #include "gcm/analysis/plots.hpp"
 
 #include <fmt/format.h>
@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -243,6 +244,58 @@ TEST(ForceChains, StrongContactsOfAHandFrameAreSegmentsToTheirPartners) {
                   found->second[static_cast<std::size_t>(d + 3)], 1e-12);
     }
   }
+}
+
+// The plot's data: every row of the segment blocks is one strong contact, in mm, with
+// f / f_mean and P; the axes are the die's.
+TEST(ForceChains, PlotDataListsExactlyTheStrongContacts) {
+  Report report = hand_report();
+  RunAnalysis& run = report.runs.front();
+  run.force_chains = force_chains(chains_frame());
+  run.force_chains.frame = 3;
+  run.force_chains.target_density = 0.8;
+  run.force_chains.max_density = 0.88;
+  Scratch scratch;
+  const std::vector<std::string> names = write_plot_scripts(report, scratch.path());
+  ASSERT_NE(std::find(names.begin(), names.end(), "force_chains_run0"), names.end());
+  std::istringstream dat(read_text(scratch.path() / "force_chains_run0.dat"));
+  auto expected = expected_strong();
+  bool segments = false;
+  int rows = 0;
+  for (std::string line; std::getline(dat, line);) {
+    if (line.starts_with("#")) {
+      segments = line.find("force_over_mean") != std::string::npos;
+      continue;
+    }
+    if (!segments || line.empty() || line.starts_with("NaN")) continue;
+    std::istringstream in(line);
+    std::vector<double> v;
+    for (double x; in >> x;) v.push_back(x);
+    ASSERT_EQ(v.size(), 10u) << line;
+    ++rows;
+    const std::pair<int, int> key{static_cast<int>(v[8]), static_cast<int>(v[9])};
+    const auto found = expected.find(key);
+    ASSERT_NE(found, expected.end()) << line;
+    for (std::size_t d = 0; d < 6; ++d) EXPECT_NEAR(v[d], 1e3 * found->second[d], 1e-6) << line;
+    EXPECT_NEAR(v[6], v[7] / 6.4, 1e-9) << line;
+    expected.erase(found);
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_TRUE(expected.empty());
+  const std::string gp = read_text(scratch.path() / "force_chains_run0.gp");
+  EXPECT_NE(gp.find("splot 'force_chains_run0.dat'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("at ρ = 0.8000, step 7 ("), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("densest"), std::string::npos) << gp;
+  EXPECT_EQ(range_line(gp, "x"), "set xrange [-10000:10000]") << gp;
+  EXPECT_EQ(range_line(gp, "z"), "set zrange [0:20000]") << gp;
+  // 14 / 6.4: the colour scale ends at the strongest contact.
+  EXPECT_EQ(range_line(gp, "cb"), "set cbrange [1:2.1875]") << gp;
+  // A run that never reaches the density says which frame it shows.
+  run.force_chains.max_density = 0.75;
+  write_plot_scripts(report, scratch.path());
+  EXPECT_NE(read_text(scratch.path() / "force_chains_run0.gp")
+                .find("the densest frame (the run does not reach ρ = 0.8)"),
+            std::string::npos);
 }
 
 // analyze_run keeps the converged frame nearest options.chains_density, the densest when

@@ -13,19 +13,25 @@
 // MPa), forces_pp_runK / forces_pw_runK (P(f) at four densities with the likelihood fits;
 // the wall plot also shows Mueth et al. 1998, P(f) = 3.0 (1 - 0.75 e^(-f^2)) e^(-1.5 f)),
 // radii_pp_runK / radii_pw_runK, force_parameters_runK (alpha_PP, gamma_PP, alpha_PW,
-// lambda_PW against rho, with the alpha_PP law).
+// lambda_PW against rho, with the alpha_PP law), force_chains_runK (the paper's
+// force-network figure: RunAnalysis::force_chains, the contacts above the frame's mean
+// contact force at the converged frame nearest AnalysisOptions::chains_density, drawn
+// with splot as 3D segments between the centres, or from the centre to the contact point
+// on a wall, in mm, coloured by f / f_mean and thicker in the classes (1, 2], (2, 3],
+// (3, 5], > 5, in the die's outline; the title gives the frame's rho and step, and says
+// when the run never reaches the density and its densest frame is shown).
 //
 // Axes follow the data: every range is computed from what the plot draws and written as
-// an explicit `set xrange` / `set yrange`. A linear axis spans the
+// an explicit `set xrange` / `set yrange` (`zrange`, `cbrange`). A linear axis spans the
 // drawn values widened by 3 % of their span and rounded outward to a tenth of the span's
 // decade, from 0 at the lowest for a quantity that cannot be negative (fractions also at
 // most 1); a log axis spans the decades the values touch (0.1 to 100 MPa: [1e-1:1e2]).
-// The log pressure plot leaves out frames nearer rho_c than 1e-4 (a rho_c held at a frame's
-// density puts it at ~1e-9; the key counts them) and draws its curves over the run's points; P(f)
-// and P(a) span the histograms' nonzero bins (the fitted curves are drawn over them, not fitted
-// into the window); the binomial plot the Z a box or a model probability >= 1e-3 shows; the
-// parameters' y the estimates and their intervals, an interval cut at twice the largest
-// estimate.
+// The log pressure plot leaves out frames nearer rho_c than 1e-4 (a rho_c held at a
+// frame's density puts it at ~1e-9; the key counts them) and draws its curves over the
+// run's points; P(f) and P(a) span the histograms' nonzero bins (the fitted curves are
+// drawn over them, not fitted into the window); the binomial plot the Z a box or a model
+// probability >= 1e-3 shows; the parameters' y the estimates and their intervals, an
+// interval cut at twice the largest estimate; the force chains the die.
 #include <filesystem>
 #include <optional>
 #include <string>
