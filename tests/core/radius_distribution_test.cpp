@@ -1,6 +1,8 @@
-// Radius distributions (gcm/core/config.hpp): the normal CDF and its inverse, the
+// Radius distributions (gcm/core/radius_distribution.hpp): the normal CDF and its inverse, the
 // closed-form moments against quadrature of densities written out here, the inverse
 // CDF against bisection on those densities' CDFs, and validation messages.
+#include "gcm/core/radius_distribution.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "gcm/core/config.hpp"
 #include "gcm/core/error.hpp"
 
 namespace gcm {

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "gcm/core/config.hpp"
+#include "gcm/core/radius_distribution.hpp"
 
 namespace gcm::solver {
 

@@ -1,5 +1,6 @@
-// Radius distributions of generated beds (see gcm/core/config.hpp).
-#include "gcm/core/config.hpp"
+// Radius distributions of generated beds and the standard normal law (see
+// gcm/core/radius_distribution.hpp).
+#include "gcm/core/radius_distribution.hpp"
 
 #include <algorithm>
 #include <cmath>
