@@ -7,9 +7,9 @@ gcm_add_module(analysis
     src/binomial.cpp
     src/bond_order.cpp
     src/bulk.cpp
-    src/contact_network.cpp
     src/coordination.cpp
     src/distribution_fit.cpp
+    src/force_network.cpp
     src/frame_analysis.cpp
     src/histogram.cpp
     src/jamming.cpp

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "gcm/analysis/bulk.hpp"
-#include "gcm/analysis/contact_network.hpp"
+#include "gcm/analysis/force_network.hpp"
 
 namespace gcm::analysis {
 namespace {
@@ -44,7 +44,7 @@ DistributionFit not_attempted(DistributionForm form, const std::string& why) {
   return fit;
 }
 
-NetworkAnalysis analyze_network(const ContactNetwork& network, DistributionForm reduced,
+NetworkAnalysis analyze_network(const ForceNetwork& network, DistributionForm reduced,
                                 const AnalysisOptions& options, const std::string& skip) {
   NetworkAnalysis a;
   a.count = network.count();
@@ -110,7 +110,7 @@ FrameAnalysis analyze_frame(const Frame& frame, const AnalysisOptions& options) 
                                            options.gap_sensitivity);
   a.pressure = pressures(frame.contacts, frame.die);
 
-  const ContactNetworks networks = select_networks(frame.contacts, e, bulk, options.eps_tol);
+  const ForceNetworks networks = select_networks(frame.contacts, e, bulk, options.eps_tol);
   std::string skip;
   if (!options.fit_distributions) skip = "distribution fits switched off";
   if (!frame.converged) skip = "the frame did not converge";

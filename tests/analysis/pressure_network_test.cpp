@@ -6,8 +6,8 @@
 #include <numeric>
 
 #include "gcm/analysis/bulk.hpp"
-#include "gcm/analysis/contact_network.hpp"
 #include "gcm/analysis/coordination.hpp"
+#include "gcm/analysis/force_network.hpp"
 #include "gcm/analysis/frame_analysis.hpp"
 #include "gcm/analysis/histogram.hpp"
 #include "gcm/analysis/pressure.hpp"
@@ -54,7 +54,7 @@ TEST(Networks, PpNeedsBothParticlesInTheBulkAndPwEveryMechanicalWallContact) {
   const std::vector<double> e = normalised_deformations(frame.contacts, frame.packing);
   const std::vector<char> bulk =
       bulk_mask(boundary_distances(frame.packing, frame.die), 4.0 * mean_radius(frame.packing));
-  const ContactNetworks n = select_networks(frame.contacts, e, bulk, 5e-5);
+  const ForceNetworks n = select_networks(frame.contacts, e, bulk, 5e-5);
   // PP: (0,1) 1 N, (0,2) 2 N, (2,3) 3 N; not (1,5) or (3,6) (5, 6 outside), nor the
   // sub-threshold (0,3), (0,4). PW: die wall 7 N, lower punch 6 N; not the 1e-5 contact.
   EXPECT_EQ(n.pp.forces, (std::vector<double>{1.0, 2.0, 3.0}));
@@ -63,7 +63,7 @@ TEST(Networks, PpNeedsBothParticlesInTheBulkAndPwEveryMechanicalWallContact) {
   EXPECT_DOUBLE_EQ(n.pp.mean_force(), 2.0);
   EXPECT_DOUBLE_EQ(n.pp.mean_radius(), 0.2);
   EXPECT_DOUBLE_EQ(n.pw.mean_force(), 6.5);
-  EXPECT_TRUE(std::isnan(ContactNetwork{}.mean_force()));
+  EXPECT_TRUE(std::isnan(ForceNetwork{}.mean_force()));
   const std::vector<double> f = normalised(n.pp.forces);
   EXPECT_EQ(f, (std::vector<double>{0.5, 1.0, 1.5}));
 }

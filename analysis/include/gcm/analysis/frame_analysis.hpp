@@ -21,7 +21,7 @@
 
 namespace gcm::analysis {
 
-/// One contact network (PP or PW) of a frame.
+/// One force network (PP or PW) of a frame.
 struct NetworkAnalysis {
   int count = 0;                 ///< mechanical contacts in the network
   double mean_force = 0.0;       ///< f_av, N (NaN when empty)

@@ -1,4 +1,4 @@
-#include "gcm/analysis/contact_network.hpp"
+#include "gcm/analysis/force_network.hpp"
 
 #include <limits>
 #include <numeric>
@@ -13,22 +13,22 @@ double mean_of(const std::vector<double>& values) {
 
 }  // namespace
 
-double ContactNetwork::mean_force() const {
+double ForceNetwork::mean_force() const {
   return mean_of(forces);
 }
 
-double ContactNetwork::mean_radius() const {
+double ForceNetwork::mean_radius() const {
   return mean_of(radii);
 }
 
-ContactNetworks select_networks(const ContactSet& contacts, std::span<const double> deformations,
-                                std::span<const char> bulk, double eps_tol) {
-  ContactNetworks networks;
+ForceNetworks select_networks(const ContactSet& contacts, std::span<const double> deformations,
+                              std::span<const char> bulk, double eps_tol) {
+  ForceNetworks networks;
   for (int c = 0; c < contacts.size(); ++c) {
     const auto k = static_cast<std::size_t>(c);
     if (!(deformations[k] > eps_tol)) continue;
     const int i = contacts.i[k], j = contacts.j[k];
-    ContactNetwork* network = nullptr;
+    ForceNetwork* network = nullptr;
     if (is_wall(j)) {
       network = &networks.pw;
     } else if (bulk[static_cast<std::size_t>(i)] != 0 && bulk[static_cast<std::size_t>(j)] != 0) {
