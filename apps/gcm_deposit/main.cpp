@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gcm/core/config.hpp"
+#include "gcm/core/die.hpp"
 #include "gcm/core/error.hpp"
 #include "gcm/io/config_io.hpp"
 #include "gcm/io/packing_io.hpp"
@@ -325,13 +326,14 @@ int main(int argc, char** argv) {
         }
       }
     }
-    // The rule of the config (config_io.hpp): deposition needs D/2 >= 3 R_max.
-    if (!(request.die_diameter >= 6.0 * request.radius.largest())) {
+    // The die rule of deposition (gcm/core/die.hpp), D/2 >= 3 R_max; the message is the config's.
+    const double largest = request.radius.largest();
+    if (!gcm::die_fits_deposition(0.5 * request.die_diameter, largest)) {
       bad("--die-diameter",
-          fmt::format("must be at least 3 particle diameters for ballistic deposition (6 x the "
+          fmt::format("must be at least {} particle diameters for ballistic deposition ({} x the "
                       "largest radius {} m = {} m), got {}",
-                      request.radius.largest(), 6.0 * request.radius.largest(),
-                      request.die_diameter));
+                      gcm::kMinDepositionDieRadii, 2.0 * gcm::kMinDepositionDieRadii, largest,
+                      2.0 * gcm::min_deposition_die_radius(largest), request.die_diameter));
     }
     gcm::Packing packing;
     packing.radii = gcm::solver::draw_radii(request.radius, request.count, request.seed);

@@ -11,6 +11,7 @@
 
 #include "atomic_file.hpp"
 #include "config_json.hpp"
+#include "gcm/core/die.hpp"
 #include "gcm/core/error.hpp"
 
 namespace gcm::io {
@@ -25,8 +26,6 @@ constexpr double kFractionSumTolerance = 1e-9;
 constexpr double kMaxPackingFraction = 0.64;
 /// ... in a column this many particle diameters high (see config_io.hpp).
 constexpr double kMaxColumnDiameters = 1000.0;
-/// Ballistic deposition needs a die at least this many largest-particle diameters wide.
-constexpr double kMinDieDiameters = 3.0;
 
 // Core from_string functions throw InputError naming the allowed values; the path is
 // added here.
@@ -365,17 +364,17 @@ void check_ballistic_bed(const ObjectReader& top, const SimulationConfig& config
   const bool mono = radius.type == RadiusDistributionType::monodisperse;
   const double largest = radius.largest();
   const double die_radius = 0.5 * config.die.diameter;
-  // Ballistic deposition needs D/2 >= 3 R_max (see solver/deposition.hpp).
-  if (!(config.die.diameter >= kMinDieDiameters * 2.0 * largest)) {
+  // The die rule of deposition (gcm/core/die.hpp): D/2 >= 3 R_max.
+  if (!die_fits_deposition(die_radius, largest)) {
     top.path_of("die")
         .key("diameter")
         .fail(fmt::format(
             "must be at least {} particle diameters for ballistic deposition ({} x the {} = {} m), "
             "got {}",
-            kMinDieDiameters, 2.0 * kMinDieDiameters,
+            kMinDepositionDieRadii, 2.0 * kMinDepositionDieRadii,
             mono ? fmt::format("particles.radius {} m", largest)
                  : fmt::format("largest radius {} m of particles.radius", largest),
-            kMinDieDiameters * 2.0 * largest, config.die.diameter));
+            2.0 * min_deposition_die_radius(largest), config.die.diameter));
   }
   // N (4/3) pi <R^3> <= phi pi Rd^2 k 2 <R>, i.e. for equal spheres N <= 1.5 phi k (Rd/R)^2.
   const double mean = radius.mean_radius();

@@ -24,10 +24,10 @@ std::string check_radii(const Eigen::VectorXd& radii, double die_radius) {
       return fmt::format("radii[{}] must be finite and > 0 (got {})", i, radii[i]);
     }
   }
-  if (radii.size() > 0 && die_radius < 3.0 * radii.maxCoeff()) {
+  if (radii.size() > 0 && !die_fits_deposition(die_radius, radii.maxCoeff())) {
     return fmt::format(
-        "die_radius must be >= 3 x the largest radius (got {} m for a largest radius of {} m)",
-        die_radius, radii.maxCoeff());
+        "die_radius must be >= {} x the largest radius (got {} m for a largest radius of {} m)",
+        kMinDepositionDieRadii, die_radius, radii.maxCoeff());
   }
   return {};
 }

@@ -186,8 +186,12 @@ TEST(Deposition, InvalidInputIsReportedNotThrown) {
   radii[1] = kR;
   summary = deposit_ballistic(radii, {.die_radius = 2.9 * kR}, positions);
   EXPECT_EQ(summary.status, DepositionStatus::invalid_input);
-  EXPECT_NE(summary.message.find("die_radius"), std::string::npos);
+  EXPECT_NE(summary.message.find("die_radius must be >= 3 x the largest radius"), std::string::npos)
+      << summary.message;
   EXPECT_EQ(positions.cols(), 0);
+  // The die rule's bound itself is allowed (gcm/core/die.hpp).
+  summary = deposit_ballistic(radii, {.die_radius = 3.0 * kR}, positions);
+  EXPECT_EQ(summary.status, DepositionStatus::complete) << summary.message;
   EXPECT_THROW(
       drop_sphere(Eigen::Matrix3Xd(3, 0), Eigen::VectorXd(0), 5e-3, kR, Eigen::Vector2d(5e-3, 0.0)),
       InputError);

@@ -27,4 +27,24 @@ struct Die {
   double volume() const { return punch_area() * height(); }
 };
 
+/// The die rule of ballistic deposition: the die radius D/2 must be at least this many
+/// largest sphere radii R_max (so the die is at least this many largest particle diameters
+/// wide), so that a sphere touching the wall cannot also reach across the die. The config
+/// (gcm/io/config_io.hpp), gcm-deposit and solver::deposit_ballistic refuse narrower dies.
+inline constexpr double kMinDepositionDieRadii = 3.0;
+
+/// The narrowest die radius D/2, m, in which spheres up to `largest_radius` (R_max, m) can be
+/// deposited: kMinDepositionDieRadii x R_max.
+constexpr double min_deposition_die_radius(double largest_radius) {
+  return kMinDepositionDieRadii * largest_radius;
+}
+
+/// Checks the die rule: true when a die of radius `die_radius` (D/2, m) is wide enough to
+/// deposit spheres up to `largest_radius` (R_max, m), the bound itself included; false when
+/// either is NaN. D/2 >= 3 R_max is the same test as D >= 6 R_max bit for bit (scaling by 2
+/// is exact).
+constexpr bool die_fits_deposition(double die_radius, double largest_radius) {
+  return die_radius >= min_deposition_die_radius(largest_radius);
+}
+
 }  // namespace gcm

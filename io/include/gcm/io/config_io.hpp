@@ -48,9 +48,9 @@
 // Cross-field rules:
 //   - material fractions sum to 1 within 1e-9 (ballistic beds; file beds take the
 //     material of each particle from the file);
-//   - ballistic: die.diameter >= 6 x the largest radius (3 particle diameters, what
-//     deposition needs), and particles.count at most what fits in the die at random
-//     close packing (0.64) in a column 1000 mean diameters high, i.e.
+//   - ballistic: die.diameter >= 6 x the largest radius (3 particle diameters, the die
+//     rule of deposition, gcm/core/die.hpp), and particles.count at most what fits in the
+//     die at random close packing (0.64) in a column 1000 mean diameters high, i.e.
 //     count <= 960 (D/2)^2 <R> / <R^3> (960 (D/2)^2 / R^2 for equal spheres). The
 //     paper's bed is about 0.6 die diameters high;
 //     the bound only catches absurd inputs (a wrong exponent, a die in mm) before a

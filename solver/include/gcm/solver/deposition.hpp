@@ -65,7 +65,8 @@ namespace gcm::solver {
 /// Knobs of deposit_ballistic; the defaults suit the reference study.
 struct DepositionOptions {
   /// Die radius D/2, m. > 0 and >= 3 x the largest sphere radius (so that a sphere
-  /// touching the wall cannot also reach across the die; narrower dies are rejected).
+  /// touching the wall cannot also reach across the die; narrower dies are rejected:
+  /// gcm::die_fits_deposition, gcm/core/die.hpp).
   double die_radius = 0.0;
   /// Seed of the std::mt19937_64 stream that draws the drop points. Any value.
   std::uint64_t seed = 1;
