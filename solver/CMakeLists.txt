@@ -1,5 +1,6 @@
 gcm_add_module(solver
   SOURCES
+    src/bed_arguments.cpp
     src/bed_check.cpp
     src/bed_draws.cpp
     src/bulk_measure.cpp

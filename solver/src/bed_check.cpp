@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bed_arguments.hpp"
 #include "cell_grid.hpp"
 #include "deposition_vector.hpp"
 #include "gcm/core/die.hpp"
@@ -22,13 +23,7 @@ using detail::V3;
 
 StabilityReport check_bed(const Eigen::Matrix3Xd& positions, const Eigen::VectorXd& radii,
                           double die_radius, double tolerance) {
-  if (positions.cols() != radii.size()) {
-    throw InputError("check_bed: " + std::to_string(positions.cols()) + " centres but " +
-                     std::to_string(radii.size()) + " radii");
-  }
-  if (!std::isfinite(die_radius) || die_radius <= 0.0) {
-    throw InputError("check_bed: die_radius must be finite and > 0");
-  }
+  detail::check_bed_shape("check_bed", positions, radii, die_radius);
   if (!std::isfinite(tolerance) || tolerance < 0.0) {
     throw InputError("check_bed: tolerance must be finite and >= 0");
   }
@@ -39,9 +34,7 @@ StabilityReport check_bed(const Eigen::Matrix3Xd& positions, const Eigen::Vector
     report.ok = true;
     return report;
   }
-  if (!positions.allFinite() || !radii.allFinite() || radii.minCoeff() <= 0.0) {
-    throw InputError("check_bed: centres must be finite and radii finite and > 0");
-  }
+  detail::check_bed_values("check_bed", positions, radii);
   constexpr double kConeTol = 1e-9;
   const double max_radius = radii.maxCoeff();
   const double reach = 2.0 * max_radius + tolerance;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bed_arguments.hpp"
 #include "deposition_vector.hpp"
 #include "gcm/core/error.hpp"
 
@@ -65,13 +66,7 @@ double volume_inside(V3 x, double r, double radius, double z0, double z1) {
 
 BulkMeasure measure_bulk(const Eigen::Matrix3Xd& positions, const Eigen::VectorXd& radii,
                          double die_radius, double gap_radii) {
-  if (positions.cols() != radii.size()) {
-    throw InputError("measure_bulk: " + std::to_string(positions.cols()) + " centres but " +
-                     std::to_string(radii.size()) + " radii");
-  }
-  if (!std::isfinite(die_radius) || die_radius <= 0.0) {
-    throw InputError("measure_bulk: die_radius must be finite and > 0");
-  }
+  detail::check_bed_shape("measure_bulk", positions, radii, die_radius);
   if (!std::isfinite(gap_radii) || gap_radii <= 0.0) {
     throw InputError("measure_bulk: gap_radii must be finite and > 0");
   }
@@ -79,9 +74,7 @@ BulkMeasure measure_bulk(const Eigen::Matrix3Xd& positions, const Eigen::VectorX
   bulk.packing_fraction = std::numeric_limits<double>::quiet_NaN();
   const Eigen::Index n = radii.size();
   if (n == 0) return bulk;
-  if (!positions.allFinite() || !radii.allFinite() || radii.minCoeff() <= 0.0) {
-    throw InputError("measure_bulk: centres must be finite and radii finite and > 0");
-  }
+  detail::check_bed_values("measure_bulk", positions, radii);
   const double mean_radius = radii.mean();
   bulk.gap = gap_radii * mean_radius;
   bulk.radius = die_radius - bulk.gap;

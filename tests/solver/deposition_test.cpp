@@ -11,8 +11,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "gcm/core/die.hpp"
@@ -432,6 +434,43 @@ TEST(DepositionCheck, DetectsEachKindOfDefect) {
 }
 
 // ----------------------------------------------------------------------------------
+// check_bed and measure_bulk refuse the same bad beds (one set of checks,
+// solver/src/bed_arguments.hpp), each message naming its function.
+TEST(BedArguments, CheckBedAndMeasureBulkRefuseTheSameBedsByName) {
+  auto message = [](auto&& call) {
+    try {
+      call();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no InputError");
+  };
+  const Eigen::Matrix3Xd one = Eigen::Vector3d(0.0, 0.0, kR);
+  const Eigen::VectorXd radius = Eigen::VectorXd::Constant(1, kR);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Bad {
+    Eigen::Matrix3Xd positions;
+    Eigen::VectorXd radii;
+    double die_radius;
+    std::string what;
+  };
+  const Bad bad[] = {
+      {one, Eigen::VectorXd::Constant(2, kR), 5e-3, "1 centres but 2 radii"},
+      {one, radius, 0.0, "die_radius must be finite and > 0"},
+      {one, radius, nan, "die_radius must be finite and > 0"},
+      {one, Eigen::VectorXd::Constant(1, -kR), 5e-3,
+       "centres must be finite and radii finite and > 0"},
+      {Eigen::Vector3d(nan, 0.0, kR), radius, 5e-3,
+       "centres must be finite and radii finite and > 0"},
+  };
+  for (const Bad& b : bad) {
+    EXPECT_EQ(message([&] { check_bed(b.positions, b.radii, b.die_radius, 1e-9); }),
+              "check_bed: " + b.what);
+    EXPECT_EQ(message([&] { measure_bulk(b.positions, b.radii, b.die_radius); }),
+              "measure_bulk: " + b.what);
+  }
+}
+
 // measure_bulk on arrangements with a closed-form answer.
 
 // One sphere T of radius R in a region of radius a = R/2: the bulk is set by a marker
