@@ -17,25 +17,32 @@ std::array<double, 3> wall_point(const std::array<double, 3>& c, int wall, const
 
 }  // namespace
 
-ForceChains force_chains(const Frame& frame) {
+ForceChains force_chains(const Frame& frame, double ratio) {
   ForceChains out;
   out.step = frame.step;
   out.relative_density = frame.relative_density;
   out.converged = frame.converged;
   out.die = frame.die;
+  out.ratio = ratio;
   const ContactSet& contacts = frame.contacts;
   out.contacts = contacts.size();
-  if (contacts.size() == 0) return out;
   double sum = 0.0;
-  for (double p : contacts.force) sum += p;
-  out.mean_force = sum / contacts.size();
+  int pairs = 0;
+  for (int c = 0; c < contacts.size(); ++c) {
+    if (is_wall(contacts.j[static_cast<std::size_t>(c)])) continue;
+    sum += contacts.force[static_cast<std::size_t>(c)];
+    ++pairs;
+  }
+  if (pairs == 0) return out;
+  out.mean_force = sum / pairs;
+  const double threshold = ratio * out.mean_force;
   const Eigen::Matrix3Xd& x = frame.packing.positions;
   auto centre = [&](int particle) -> std::array<double, 3> {
     return {x(0, particle), x(1, particle), x(2, particle)};
   };
   for (int c = 0; c < contacts.size(); ++c) {
     const double p = contacts.force[static_cast<std::size_t>(c)];
-    if (!(p > out.mean_force)) continue;
+    if (!(p > threshold)) continue;
     const int i = contacts.i[static_cast<std::size_t>(c)];
     const int j = contacts.j[static_cast<std::size_t>(c)];
     const std::array<double, 3> from = centre(i);

@@ -40,6 +40,7 @@ std::string AnalysisOptions::validate() const {
   if (!in_open_closed(jamming_pressure, 0.0, 1e-2)) return "jamming_pressure must be in (0, 1e-2]";
   if (std::string bad = bond_order.validate(); !bad.empty()) return "bond_order: " + bad;
   if (!in_open_closed(chains_density, 0.0, 2.0)) return "chains_density must be in (0, 2]";
+  if (!in_open_closed(chains_ratio, 0.0, 1000.0)) return "chains_ratio must be in (0, 1000]";
   if (threads < 0 || threads > 1024) return "threads must be in [0, 1024]";
   return {};
 }

@@ -705,19 +705,20 @@ Plot force_chains_plot(const RunAnalysis& run, std::size_t r) {
   plot.width(1100);
   constexpr double kMillimetre = 1e3;
   const Die& die = c.die;
-  double top_ratio = 1.0;
+  double top_ratio = std::max(c.ratio, 1.0);
   for (const ChainSegment& s : c.segments) top_ratio = std::max(top_ratio, s.force / c.mean_force);
   plot.setting(fmt::format(
       "set xlabel \"x (mm)\"\nset ylabel \"y (mm)\"\nset zlabel \"z (mm)\" rotate parallel\n"
       "set view 62, 30, 1.3\nset view equal xyz\nset xyplane 0\nset key outside right top box\n"
       "set palette defined (0 \"#2c7bb6\", 1 \"#abd9e9\", 2 \"#fdae61\", 3 \"#d7191c\")\n"
       "set cblabel \"f / f_{{mean}}\"\n"
-      "set label 1 \"{} of {} contacts above f_{{mean}} = {:.4g} N (the frame's mean)\" at screen "
-      "0.5, 0.04 center\n"
-      "set cbrange [1:{}]\nset xrange [{}:{}]\nset yrange [{}:{}]\nset zrange [{}:{}]",
-      c.segments.size(), c.contacts, c.mean_force, num(top_ratio), num(-die.radius * kMillimetre),
-      num(die.radius * kMillimetre), num(-die.radius * kMillimetre), num(die.radius * kMillimetre),
-      num(die.z_lower * kMillimetre), num(die.z_upper * kMillimetre)));
+      "set label 1 \"{} of {} contacts above {:g} f_{{mean}}, f_{{mean}} = {:.4g} N (the frame's "
+      "mean pair force)\" at screen 0.5, 0.04 center\n"
+      "set cbrange [{}:{}]\nset xrange [{}:{}]\nset yrange [{}:{}]\nset zrange [{}:{}]",
+      c.segments.size(), c.contacts, c.ratio, c.mean_force, num(std::min(c.ratio, top_ratio)),
+      num(top_ratio), num(-die.radius * kMillimetre), num(die.radius * kMillimetre),
+      num(-die.radius * kMillimetre), num(die.radius * kMillimetre), num(die.z_lower * kMillimetre),
+      num(die.z_upper * kMillimetre)));
   struct Class {
     double low, high, line_width;
   };

@@ -130,7 +130,7 @@ RunAnalysis analyze_run(RunInfo info, int frame_count, const FrameLoader& load,
         const std::lock_guard lock(mutex);
         if (preference < chosen) {
           chosen = preference;
-          run.force_chains = force_chains(frame);
+          run.force_chains = force_chains(frame, options.chains_ratio);
           run.force_chains.frame = k;
         }
         ++done;

@@ -1,5 +1,5 @@
 // gcm-analyze RUN_DIR... --out DIR [--eps-tol X] [--gap-radii K] [--hertz-reference RUN_DIR]
-//             [--chains-density RHO] [--threads N] [--no-plots] [--quiet]
+//             [--chains-density RHO] [--chains-ratio X] [--threads N] [--no-plots] [--quiet]
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -26,8 +26,8 @@ namespace analysis = gcm::analysis;
 
 constexpr std::string_view kSynopsis =
     R"(usage: gcm-analyze RUN_DIR... --out DIR [--eps-tol X] [--gap-radii K]
-                   [--hertz-reference RUN_DIR] [--chains-density RHO] [--threads N]
-                   [--no-plots] [--quiet]
+                   [--hertz-reference RUN_DIR] [--chains-density RHO] [--chains-ratio X]
+                   [--threads N] [--no-plots] [--quiet]
 
 Turns compaction runs (directories written by gcm-simulate) into the statistics and
 fitted laws of the paper: coordination number and its binomial model, punch and wall
@@ -55,9 +55,12 @@ const gcm::cli::CommandLine kCommandLine{
                  "same Poisson ratio hold (repeatable); without one, a Hertz\n"
                  "RUN_DIR of the same nu is used, else K_H, beta_H are fitted free"},
                 {"--chains-density", "RHO",
-                 "plot the strong force network (contacts above the mean force)\n"
-                 "of the converged frame nearest this relative density, the\n"
-                 "densest when the run stays below it (default 0.8)"},
+                 "plot the strong force network of the converged frame nearest\n"
+                 "this relative density, the densest when the run stays below\n"
+                 "it (default 0.8)"},
+                {"--chains-ratio", "X",
+                 "the network's contacts: above X times the frame's mean pair\n"
+                 "force (default 2.5, the paper's figure)"},
                 {"--threads", "N",
                  "worker threads for the per-frame statistics (default: all cores)"},
                 {"--no-plots", "", "write report and tables only"},
@@ -98,6 +101,9 @@ Request read_request(const gcm::cli::Arguments& arguments) {
   if (const auto text = arguments.value("--chains-density")) {
     options.chains_density = parse_real("--chains-density", *text);
   }
+  if (const auto text = arguments.value("--chains-ratio")) {
+    options.chains_ratio = parse_real("--chains-ratio", *text);
+  }
   if (const auto text = arguments.value("--threads")) {
     options.threads =
         gcm::cli::parse_number("--threads", *text, 1, 1024, "a whole number from 1 to 1024");
@@ -113,6 +119,7 @@ Request read_request(const gcm::cli::Arguments& arguments) {
     if (bad.starts_with("chains_density")) {
       bad = fmt::format("--chains-density: {}", bad.substr(15));
     }
+    if (bad.starts_with("chains_ratio")) bad = fmt::format("--chains-ratio: {}", bad.substr(13));
     throw gcm::cli::UsageError(bad);
   }
   return request;

@@ -224,11 +224,14 @@ std::map<std::pair<int, int>, Segment> expected_strong() {
 }
 
 TEST(ForceChains, StrongContactsOfAHandFrameAreSegmentsToTheirPartners) {
-  const ForceChains chains = force_chains(chains_frame());
+  // Pair forces 7 and 1: f_mean = 4; above 1 x f_mean: the pair at 7, the lower punch at
+  // 14 and the die wall at 8 (the upper punch at 2 and the pair at 1 are below).
+  const ForceChains chains = force_chains(chains_frame(), 1.0);
   EXPECT_EQ(chains.step, 7);
   EXPECT_DOUBLE_EQ(chains.relative_density, 0.8);
   EXPECT_EQ(chains.contacts, 5);
-  EXPECT_DOUBLE_EQ(chains.mean_force, 6.4);
+  EXPECT_DOUBLE_EQ(chains.mean_force, 4.0);
+  EXPECT_DOUBLE_EQ(chains.ratio, 1.0);
   const auto expected = expected_strong();
   ASSERT_EQ(chains.segments.size(), expected.size());
   const double forces[] = {7.0, 14.0, 8.0};  // contact order
@@ -246,12 +249,24 @@ TEST(ForceChains, StrongContactsOfAHandFrameAreSegmentsToTheirPartners) {
   }
 }
 
+TEST(ForceChains, ThePapersThresholdKeepsOnlyTheForcesAboveTwoAndAHalfMeans) {
+  // f_mean = 4 (pairs only): above 2.5 x 4 = 10 only the lower punch contact at 14.
+  const ForceChains chains = force_chains(chains_frame(), AnalysisOptions{}.chains_ratio);
+  EXPECT_DOUBLE_EQ(chains.ratio, 2.5);
+  ASSERT_EQ(chains.segments.size(), 1u);
+  EXPECT_EQ(chains.segments[0].j, kLowerPunch);
+  EXPECT_DOUBLE_EQ(chains.segments[0].force, 14.0);
+  AnalysisOptions bad;
+  bad.chains_ratio = 0.0;
+  EXPECT_NE(bad.validate().find("chains_ratio"), std::string::npos);
+}
+
 // The plot's data: every row of the segment blocks is one strong contact, in mm, with
 // f / f_mean and P; the axes are the die's.
 TEST(ForceChains, PlotDataListsExactlyTheStrongContacts) {
   Report report = hand_report();
   RunAnalysis& run = report.runs.front();
-  run.force_chains = force_chains(chains_frame());
+  run.force_chains = force_chains(chains_frame(), 1.0);
   run.force_chains.frame = 3;
   run.force_chains.target_density = 0.8;
   run.force_chains.max_density = 0.88;
@@ -277,7 +292,7 @@ TEST(ForceChains, PlotDataListsExactlyTheStrongContacts) {
     const auto found = expected.find(key);
     ASSERT_NE(found, expected.end()) << line;
     for (std::size_t d = 0; d < 6; ++d) EXPECT_NEAR(v[d], 1e3 * found->second[d], 1e-6) << line;
-    EXPECT_NEAR(v[6], v[7] / 6.4, 1e-9) << line;
+    EXPECT_NEAR(v[6], v[7] / 4.0, 1e-9) << line;
     expected.erase(found);
   }
   EXPECT_EQ(rows, 3);
@@ -288,8 +303,8 @@ TEST(ForceChains, PlotDataListsExactlyTheStrongContacts) {
   EXPECT_EQ(gp.find("densest"), std::string::npos) << gp;
   EXPECT_EQ(range_line(gp, "x"), "set xrange [-10000:10000]") << gp;
   EXPECT_EQ(range_line(gp, "z"), "set zrange [0:20000]") << gp;
-  // 14 / 6.4: the colour scale ends at the strongest contact.
-  EXPECT_EQ(range_line(gp, "cb"), "set cbrange [1:2.1875]") << gp;
+  // 14 / 4: the colour scale ends at the strongest contact.
+  EXPECT_EQ(range_line(gp, "cb"), "set cbrange [1:3.5]") << gp;
   // A run that never reaches the density says which frame it shows.
   run.force_chains.max_density = 0.75;
   write_plot_scripts(report, scratch.path());
@@ -322,7 +337,7 @@ TEST(ForceChains, TheRunKeepsTheConvergedFrameNearestTheDensity) {
     options.chains_density = 0.95;
     const RunAnalysis beyond = analyze_run(info, 4, load, options);
     EXPECT_EQ(beyond.force_chains.frame, 3) << threads;
-    const ForceChains expected = force_chains(load(3));
+    const ForceChains expected = force_chains(load(3), options.chains_ratio);
     EXPECT_EQ(beyond.force_chains.segments.size(), expected.segments.size());
     EXPECT_DOUBLE_EQ(beyond.force_chains.mean_force, expected.mean_force);
   }

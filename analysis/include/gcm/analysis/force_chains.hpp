@@ -1,15 +1,17 @@
 #pragma once
 // The strong force network of one frame, as segments to draw (the paper's force-chain
-// figure): every contact whose normal force exceeds the frame's mean contact force, a
+// figure): every contact whose normal force exceeds `ratio` times the frame's mean pair
+// force (the paper draws f / f_av > 2.5, f_av the mean particle-particle force), a
 // pair contact from the centre of particle i to the centre of particle j, a wall contact
 // from the centre of particle i to its contact point on the wall (the foot of the centre
 // on the punch plane, or its radial projection on the die cylinder).
 //
-//   ForceChains chains = force_chains(frame);
+//   ForceChains chains = force_chains(frame, 2.5);
 //   for (const ChainSegment& s : chains.segments) draw(s.from, s.to, s.force / chains.mean_force);
 //
-// The mean is over every contact of the frame, pairs and walls alike (the frame's active
-// contacts, all with P > 0); the eps_tol threshold of the statistics does not enter.
+// The mean is over the frame's particle-particle contacts (its active contacts, all with
+// P > 0); wall contacts are drawn by the same threshold. The eps_tol threshold of the
+// statistics does not enter.
 #include <array>
 #include <limits>
 #include <vector>
@@ -41,13 +43,14 @@ struct ForceChains {
   double max_density = std::numeric_limits<double>::quiet_NaN();
   Die die{};
   int contacts = 0;  ///< all contacts of the frame
-  /// Mean normal force over all contacts of the frame, N; NaN without contacts.
+  /// Mean normal force over the frame's pair contacts, N; NaN without any.
   double mean_force = std::numeric_limits<double>::quiet_NaN();
-  std::vector<ChainSegment> segments{};  ///< force > mean_force, in contact order
+  double ratio = 0.0;                    ///< the threshold, in mean_force
+  std::vector<ChainSegment> segments{};  ///< force > ratio x mean_force, in contact order
 };
 
-/// The strong network of `frame` (frame, target_density and max_density left for the
-/// caller). O(M).
-ForceChains force_chains(const Frame& frame);
+/// The strong network of `frame`: contacts above ratio x the mean pair force (ratio > 0;
+/// frame, target_density and max_density left for the caller). O(M).
+ForceChains force_chains(const Frame& frame, double ratio);
 
 }  // namespace gcm::analysis

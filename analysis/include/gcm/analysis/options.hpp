@@ -50,6 +50,9 @@ struct AnalysisOptions {
   /// converged frame nearest it, the densest one when the run stays below it. The paper's
   /// force-network figure shows 0.60, 0.67, 0.80 and 0.90. (0, 2]
   double chains_density = 0.8;
+  /// The force-chain plot draws the contacts above chains_ratio x the frame's mean pair
+  /// force; the paper's figure shows f / f_av > 2.5. (0, 1000]
+  double chains_ratio = 2.5;
 
   /// Worker threads for the per-frame statistics; 0 = all cores. [0, 1024]
   int threads = 0;

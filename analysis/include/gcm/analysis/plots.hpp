@@ -14,8 +14,8 @@
 // the wall plot also shows Mueth et al. 1998, P(f) = 3.0 (1 - 0.75 e^(-f^2)) e^(-1.5 f)),
 // radii_pp_runK / radii_pw_runK, force_parameters_runK (alpha_PP, gamma_PP, alpha_PW,
 // lambda_PW against rho, with the alpha_PP law), force_chains_runK (the paper's
-// force-network figure: RunAnalysis::force_chains, the contacts above the frame's mean
-// contact force at the converged frame nearest AnalysisOptions::chains_density, drawn
+// force-network figure: RunAnalysis::force_chains, the contacts above chains_ratio x the
+// frame's mean pair force at the converged frame nearest AnalysisOptions::chains_density, drawn
 // with splot as 3D segments between the centres, or from the centre to the contact point
 // on a wall, in mm, coloured by f / f_mean and thicker in the classes (1, 2], (2, 3],
 // (3, 5], > 5, in the die's outline; the title gives the frame's rho and step, and says
