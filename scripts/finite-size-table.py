@@ -9,7 +9,8 @@
 # D comes from each run's run.json (config die.diameter), found at the run's `path` in the
 # report; R is the run's mean radius (first frame). Runs are grouped by law and Poisson
 # ratio and sorted by D / 2R. Each cell is the fit's value and 95 % half-width (half the
-# width of its ci95); "held" or "---" where the fit holds the parameter or has none. The
+# width of its ci95; the plots draw the ci95 itself, which may be asymmetric); "held" or
+# "---" where the fit holds the parameter or has none. The
 # wall-to-punch ratio is sigma_wall / sigma_punch at the frame nearest rho = 0.8.
 # --plots DIR writes NAME.dat and NAME.gp for every parameter (gnuplot: value with error
 # bars against D / 2R, one series per law and nu, the paper's value as a line) and renders
@@ -81,27 +82,29 @@ def die_in_diameters(run, report_dir):
 
 
 def estimate(run, fit, name, scale):
-    """(value, half-width or None, 'held' / 'missing' / None) in the table's unit."""
+    """(value, half-width or None, 'held' / 'missing' / None, (low, high) or None) in the
+    table's unit."""
     if fit == "frames":
         frames = [f for f in run.get("frames") or [] if f.get("converged")]
         if not frames:
-            return None, None, "missing"
+            return None, None, "missing", None
         f = min(frames, key=lambda f: abs(f["relative_density"] - RATIO_DENSITY))
         p = f.get("pressure", {})
         if not (number(p.get("punch")) and number(p.get("die_wall")) and p["punch"] > 0):
-            return None, None, "missing"
-        return p["die_wall"] / p["punch"], None, None
+            return None, None, "missing", None
+        return p["die_wall"] / p["punch"], None, None, None
     result = (run.get("fits") or {}).get(fit)
     if not isinstance(result, dict) or result.get("status") != "converged":
-        return None, None, "missing"
+        return None, None, "missing", None
     par = (result.get("parameters") or {}).get(name)
     if not isinstance(par, dict) or not number(par.get("value")):
-        return None, None, "missing"
+        return None, None, "missing", None
     if par.get("held") is True:
-        return par["value"] * scale, None, "held"
+        return par["value"] * scale, None, "held", None
     ci = par.get("ci95")
-    hw = (ci[1] - ci[0]) / 2 * scale if isinstance(ci, list) and all(map(number, ci)) else None
-    return par["value"] * scale, hw, None
+    if not (isinstance(ci, list) and len(ci) == 2 and all(map(number, ci))):
+        return par["value"] * scale, None, None, None
+    return par["value"] * scale, (ci[1] - ci[0]) / 2 * scale, None, (ci[0] * scale, ci[1] * scale)
 
 
 def paper_value(tables, law, nu, fit, name):
@@ -167,17 +170,17 @@ def main():
         lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
         for fit, name, scale, unit in PARAMETERS + [RATIO]:
             cells = [estimate(run, fit, name, scale) for _, _, run in members]
-            if all(why == "missing" for _, _, why in cells):
+            if all(c[2] == "missing" for c in cells):
                 continue
             paper, paper_hw = paper_value(tables, law, nu, fit, name)
             label = name if fit in ("coordination", "neighbours", "frames") else \
                 f"{name} ({fit.replace('pressure_', '')})"
-            lines.append("| " + " | ".join([label] + [cell(*c) for c in cells] +
+            lines.append("| " + " | ".join([label] + [cell(*c[:3]) for c in cells] +
                                            [cell(paper, paper_hw, None if number(paper)
                                                  else "missing")]) + " |")
             key = label.replace(" ", "_").replace("(", "").replace(")", "").replace("/", "_")
             s = series.setdefault(key, {"label": label, "unit": unit, "runs": {}, "paper": {}})
-            s["runs"][f"{law} nu {nu:g}"] = [(d, v, hw) for (d, _, _), (v, hw, why)
+            s["runs"][f"{law} nu {nu:g}"] = [(d, v, ci) for (d, _, _), (v, _, why, ci)
                                              in zip(members, cells) if why is None]
             if number(paper):
                 s["paper"][f"{law} nu {nu:g}"] = (paper, paper_hw)
@@ -197,9 +200,10 @@ def write_plots(series, directory):
     for key, s in series.items():
         blocks, plot = [], []
         for index, (name, points) in enumerate(s["runs"].items()):
-            rows = [f"{d:.6g} {v:.9g} {hw if number(hw) else 0:.6g}" for d, v, hw in points]
-            blocks.append(f"# {name}: D/2R value half-width\n" + "\n".join(rows))
-            plot.append(f"'{key}.dat' index {index} using 1:2:3 with yerrorlines "
+            rows = [f"{d:.6g} {v:.9g} {ci[0] if ci else v:.9g} {ci[1] if ci else v:.9g}"
+                    for d, v, ci in points]
+            blocks.append(f"# {name}: D/2R value ci95_low ci95_high\n" + "\n".join(rows))
+            plot.append(f"'{key}.dat' index {index} using 1:2:3:4 with yerrorlines "
                         f"title '{name}'")
             if name in s["paper"]:
                 value, hw = s["paper"][name]

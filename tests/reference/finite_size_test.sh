@@ -51,7 +51,7 @@ expect_line "| K_H (punch) | 1900 ± 50 | 1700 ± 50 | 1301 ± 3.9 |"
 expect_line "| PW/PP at rho 0.8 | 0.75 | 0.75 | --- |"
 if grep -q "^| N_c" "$dir/table.md"; then fail "a parameter no run has got a row"; else echo "ok: no N_c row"; fi
 [[ -f $dir/plots/K_H_punch.dat && -f $dir/plots/K_H_punch.gp ]] || fail "no K_H_punch plot files"
-if [[ -f $dir/plots/K_H_punch.dat ]] && ! grep -q "^20 1900 50$" "$dir/plots/K_H_punch.dat"; then
+if [[ -f $dir/plots/K_H_punch.dat ]] && ! grep -q "^20 1900 1850 1950$" "$dir/plots/K_H_punch.dat"; then
   fail "K_H_punch.dat lacks the 5,000-sphere point"; cat "$dir/plots/K_H_punch.dat"
 fi
 
