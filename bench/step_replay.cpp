@@ -39,7 +39,8 @@ a digest of the result's bits (an A/B of two builds that should agree compares
 digests). Exit status 0 when the step converged, 1 when not, 2 on bad input.
 )";
 
-constexpr std::string_view kEpilogue = R"(--set overrides any key of the run's config as its JSON path, e.g. --set
+constexpr std::string_view kEpilogue =
+    R"(--set overrides any key of the run's config as its JSON path, e.g. --set
 solver.relaxation_target=1e-2 or --set solver.strategy=preconditioned_lbfgs; the value
 is read as JSON (a number, true/false) or else taken as a string, and the config is
 validated again. The named options above are shortcuts for solver keys.
