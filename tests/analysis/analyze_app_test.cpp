@@ -14,6 +14,7 @@
 #include <numbers>
 #include <string>
 
+#include "../scratch_dir.hpp"
 #include "gcm/io/config_io.hpp"
 #include "gcm/io/frame_io.hpp"
 #include "gcm/io/provenance.hpp"
@@ -33,24 +34,7 @@ const analysis::testing::LatticeBed kBed{.die_radius_radii = 9.0, .layers = 9};
 const std::vector<double> kDensities{0.57, 0.60, 0.65, 0.70, 0.80, 0.90};
 constexpr int kUnconverged = 3;
 
-class Scratch {
- public:
-  Scratch() {
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("gcm-analyze-" + std::string(test->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~Scratch() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using Scratch = gcm::testing::ScratchDir;
 
 fs::path write_run(const fs::path& dir, const std::string& law = "hertz", int seed = 3) {
   const std::string config =

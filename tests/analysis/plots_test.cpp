@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "../scratch_dir.hpp"
 #include "gcm/analysis/force_chains.hpp"
 #include "gcm/analysis/report.hpp"
 #include "synthetic_frames.hpp"
@@ -25,23 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Scratch {
- public:
-  Scratch() {
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            fmt::format("gcm-plots-{}-{}-{}", test->test_suite_name(), test->name(), ::getpid());
-    fs::remove_all(path_);
-  }
-  ~Scratch() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using Scratch = gcm::testing::ScratchDir;
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file);

@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include "../scratch_dir.hpp"
+
 extern char** environ;
 
 namespace gcm::apps::testing {
@@ -202,31 +204,7 @@ inline Outcome run_simulate(const std::vector<std::string>& args, const fs::path
 
 /// A fresh directory per test, removed afterwards; named after the test and the process
 /// so that tests run in parallel by ctest never share one.
-class ScratchDir {
- public:
-  ScratchDir() {
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(test->test_suite_name()) + "-" + test->name();
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    path_ = fs::temp_directory_path() / ("gcm-apps-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using gcm::testing::ScratchDir;
 
 /// Every regular file under `dir` (relative path -> bytes), for "left untouched"
 /// checks. `.lock` is left out: a refused process may rewrite the advisory pid in it.
