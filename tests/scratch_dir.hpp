@@ -1,10 +1,13 @@
 #pragma once
-// A directory of its own for one test, made empty when the test starts and removed when it
-// ends: temp/gcm-test-SUITE-NAME-PID (a parameterised test's '/' becomes '_').
+// A fresh directory per test, removed afterwards (even one a test made read-only); named
+// after the test and the process so that tests run in parallel by ctest never share one:
+// temp/gcm-test-SUITE-NAME-PID (a parameterised test's '/' becomes '_'). Every module's
+// tests use it.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <system_error>
 
@@ -25,6 +28,8 @@ class ScratchDir {
   }
   ~ScratchDir() {
     std::error_code ignored;
+    std::filesystem::permissions(path_, std::filesystem::perms::owner_all,
+                                 std::filesystem::perm_options::add, ignored);
     std::filesystem::remove_all(path_, ignored);
   }
   ScratchDir(const ScratchDir&) = delete;
@@ -33,8 +38,22 @@ class ScratchDir {
   const std::filesystem::path& path() const { return path_; }
   std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 
+  /// Writes `contents` (bytes, not a C string: NULs are kept) to path()/name.
+  std::filesystem::path write(const std::string& name, const std::string& contents) const {
+    const std::filesystem::path file = path_ / name;
+    std::ofstream stream(file, std::ios::binary);
+    stream.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    return file;
+  }
+
  private:
   std::filesystem::path path_;
 };
+
+/// The bytes of a file.
+inline std::string read_bytes(const std::filesystem::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
+}
 
 }  // namespace gcm::testing
