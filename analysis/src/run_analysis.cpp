@@ -217,28 +217,24 @@ void fit_laws(RunAnalysis& run, const RunAnalysis* hertz_reference,
     return held ? widen_by_held(std::move(central), *held, fit_at) : central;
   };
 
-  int outside = 0;
+  // The neighbours law's domain is Z > Z_c; the message counts the frames it leaves out.
   auto neighbours_at = [&](double z_held) {
     std::vector<double> zn, n;
-    outside = 0;
     for (int k : window) {
       const FrameAnalysis& f = frame(k);
-      if (!f.binomial.valid) continue;
-      if (!(f.coordination.mean > z_held)) {
-        ++outside;
-        continue;
-      }
+      if (!f.binomial.valid || !(f.coordination.mean > z_held)) continue;
       zn.push_back(f.coordination.mean);
       n.push_back(f.binomial.mean_neighbours);
     }
     return fit_neighbour_law(zn, n, z_held);
   };
-  laws.neighbours = neighbours_at(z_c);
-  const int outside_at_z_c = outside;
-  laws.neighbours = carried(std::move(laws.neighbours), z_c_interval, neighbours_at);
-  if (outside_at_z_c > 0) {
+  laws.neighbours = carried(neighbours_at(z_c), z_c_interval, neighbours_at);
+  const auto outside = std::count_if(window.begin(), window.end(), [&](int k) {
+    return frame(k).binomial.valid && !(frame(k).coordination.mean > z_c);
+  });
+  if (outside > 0) {
     laws.neighbours.message += fmt::format(
-        "; {} jammed frame(s) with Z <= Z_c left out (outside the law's domain)", outside_at_z_c);
+        "; {} jammed frame(s) with Z <= Z_c left out (outside the law's domain)", outside);
   }
 
   // The jammed frames above a given rho_c: the pressure and alpha_PP laws' domain.
